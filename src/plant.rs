@@ -1,0 +1,168 @@
+//! The perturbed unicycle of METHOD.md section 2, with an optional world-frame push
+//! and saturation of the commands.
+
+use crate::error::{Error, Parameter};
+use crate::geometry::{Pose, Vec2};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::TAU;
+
+/// Commanded velocities w = (v, omega): m/s and rad/s.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Command {
+    pub v: f64,
+    pub omega: f64,
+}
+
+/// A matched disturbance d(t) = offset + amplitude sin(2 pi frequency t).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Disturbance {
+    pub offset: f64,
+    pub amplitude: f64,
+    /// Hz
+    pub frequency: f64,
+}
+
+impl Disturbance {
+    pub const fn constant(offset: f64) -> Self {
+        Disturbance { offset, amplitude: 0.0, frequency: 0.0 }
+    }
+    pub fn at(&self, t: f64) -> f64 {
+        self.offset + self.amplitude * (TAU * self.frequency * t).sin()
+    }
+    fn is_constant(&self) -> bool {
+        self.amplitude == 0.0 || self.frequency == 0.0
+    }
+}
+
+/// The plant's parameters. A limit of `None` means no saturation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Unicycle {
+    /// On the linear velocity (m/s).
+    pub d1: Disturbance,
+    /// On the angular velocity (rad/s).
+    pub d2: Disturbance,
+    pub v_max: Option<f64>,
+    pub omega_max: Option<f64>,
+}
+
+/// Longest substep of the integrator used under time-varying disturbances (s).
+const MAX_SUBSTEP: f64 = 1e-3;
+
+impl Unicycle {
+    pub fn validate(&self) -> Result<(), Error> {
+        Parameter::D1.check(self.d1.offset)?;
+        Parameter::D1Amp.check(self.d1.amplitude)?;
+        Parameter::D1Freq.check(self.d1.frequency)?;
+        Parameter::D2.check(self.d2.offset)?;
+        Parameter::D2Amp.check(self.d2.amplitude)?;
+        Parameter::D2Freq.check(self.d2.frequency)?;
+        for (p, limit) in [(Parameter::VMax, self.v_max), (Parameter::OmegaMax, self.omega_max)] {
+            if let Some(value) = limit {
+                if !(value > 0.0 && value.is_finite()) {
+                    return Err(Error::InvalidParameter { parameter: p, value });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The commands as the wheels apply them (after saturation).
+    pub fn saturate(&self, w: Command) -> Command {
+        let clamp = |x: f64, limit: Option<f64>| limit.map_or(x, |m| x.clamp(-m, m));
+        Command { v: clamp(w.v, self.v_max), omega: clamp(w.omega, self.omega_max) }
+    }
+
+    /// The pose after holding command `w` and push velocity `push` (world frame) from
+    /// time `t` for `h` seconds. Exact (a circular arc) for constant disturbances;
+    /// RK4 substeps of at most 1 ms otherwise.
+    pub fn step(&self, pose: Pose, t: f64, h: f64, w: Command, push: Vec2) -> Pose {
+        let w = self.saturate(w);
+        if self.d1.is_constant() && self.d2.is_constant() {
+            let v = w.v + self.d1.offset;
+            let omega = w.omega + self.d2.offset;
+            return arc(pose, v, omega, h, push);
+        }
+        let n = (h / MAX_SUBSTEP).ceil().max(1.0) as usize;
+        let dt = h / n as f64;
+        let rate = |t: f64, p: [f64; 3]| -> [f64; 3] {
+            let v = w.v + self.d1.at(t);
+            let (s, c) = p[2].sin_cos();
+            [v * c + push.x, v * s + push.y, w.omega + self.d2.at(t)]
+        };
+        let mut p = [pose.x, pose.y, pose.theta];
+        for i in 0..n {
+            let ti = t + i as f64 * dt;
+            let add = |p: [f64; 3], k: [f64; 3], f: f64| [p[0] + f * k[0], p[1] + f * k[1], p[2] + f * k[2]];
+            let k1 = rate(ti, p);
+            let k2 = rate(ti + dt / 2.0, add(p, k1, dt / 2.0));
+            let k3 = rate(ti + dt / 2.0, add(p, k2, dt / 2.0));
+            let k4 = rate(ti + dt, add(p, k3, dt));
+            for j in 0..3 {
+                p[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+            }
+        }
+        Pose::new(p[0], p[1], p[2])
+    }
+}
+
+/// The exact motion under constant body velocities (v, omega) and a constant push.
+pub fn arc(pose: Pose, v: f64, omega: f64, h: f64, push: Vec2) -> Pose {
+    let half = 0.5 * omega * h;
+    let mid = pose.theta + half;
+    // sin(half)/half, by its series where the quotient loses precision
+    let sinc = if half.abs() < 1e-4 { 1.0 - half * half / 6.0 } else { half.sin() / half };
+    let ds = v * h * sinc;
+    let (s, c) = mid.sin_cos();
+    Pose::new(pose.x + ds * c + push.x * h, pose.y + ds * s + push.y * h, pose.theta + omega * h)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn arc_matches_fine_integration() {
+        let plant = Unicycle {
+            d1: Disturbance { offset: 0.1, amplitude: 1e-300, frequency: 1e-300 },
+            d2: Disturbance::constant(-0.3),
+            ..Default::default()
+        };
+        // amplitude*frequency so small the integrator path is taken but d is constant
+        let start = Pose::new(1.0, -2.0, 0.4);
+        let w = Command { v: 0.7, omega: 1.1 };
+        let push = Vec2::new(0.05, -0.02);
+        let exact = arc(start, 0.8, 0.8, 0.5, push);
+        let rk4 = plant.step(start, 0.0, 0.5, w, push);
+        assert!((exact.x - rk4.x).abs() < 1e-12 && (exact.y - rk4.y).abs() < 1e-12);
+        assert!((exact.theta - rk4.theta).abs() < 1e-12);
+    }
+
+    #[test]
+    fn straight_line_when_not_turning() {
+        let p = arc(Pose::new(0.0, 0.0, 0.0), 2.0, 0.0, 1.5, Vec2::ZERO);
+        assert_eq!(p, Pose::new(3.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn full_circle_returns_to_start() {
+        let r = 0.5;
+        let omega = 1.0;
+        let p = arc(Pose::new(1.0, 1.0, 0.3), r * omega, omega, TAU, Vec2::ZERO);
+        assert!((p.x - 1.0).abs() < 1e-12 && (p.y - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn saturation_clamps_both_ways() {
+        let plant = Unicycle { v_max: Some(1.0), omega_max: Some(0.5), ..Default::default() };
+        assert_eq!(plant.saturate(Command { v: -3.0, omega: 2.0 }), Command { v: -1.0, omega: 0.5 });
+        assert_eq!(plant.saturate(Command { v: 0.2, omega: -0.1 }), Command { v: 0.2, omega: -0.1 });
+    }
+
+    #[test]
+    fn rejects_bad_parameters() {
+        let bad = Unicycle { d2: Disturbance { frequency: -1.0, ..Default::default() }, ..Default::default() };
+        assert_eq!(bad.validate(), Err(Error::InvalidParameter { parameter: Parameter::D2Freq, value: -1.0 }));
+        let bad = Unicycle { v_max: Some(0.0), ..Default::default() };
+        assert!(matches!(bad.validate(), Err(Error::InvalidParameter { parameter: Parameter::VMax, .. })));
+    }
+}

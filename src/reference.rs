@@ -1,0 +1,109 @@
+//! The reference z_d(t) = z_f + P(s((t - t0)/tau)) and its exact derivative
+//! (METHOD.md section 5).
+
+use crate::geometry::Vec2;
+use crate::planner::path::Curve;
+use crate::plant::Command;
+use crate::virtual_point::VirtualPoint;
+use serde::{Deserialize, Serialize};
+
+/// How the path parameter sigma advances with normalised time r = (t - t0)/tau.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum TimeLaw {
+    /// s(r) = 10 r^3 - 15 r^4 + 6 r^5: rest to rest, zero acceleration at both ends.
+    #[default]
+    Quintic,
+    /// s(r) = r.
+    Linear,
+}
+
+impl TimeLaw {
+    /// (s(r), s'(r)) for r in [0, 1].
+    pub fn eval(self, r: f64) -> (f64, f64) {
+        match self {
+            TimeLaw::Quintic => {
+                let r2 = r * r;
+                (r2 * r * (10.0 + r * (-15.0 + 6.0 * r)), 30.0 * r2 * (1.0 - r) * (1.0 - r))
+            }
+            TimeLaw::Linear => (r, 1.0),
+        }
+    }
+}
+
+/// A planned path run in time.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Reference {
+    pub curve: Curve,
+    /// z_f: the controlled point's goal, origin of the curve's coordinates.
+    pub goal: Vec2,
+    /// Start time t0 (s).
+    pub t0: f64,
+    /// Arrival time after t0 (s).
+    pub tau: f64,
+    pub law: TimeLaw,
+}
+
+impl Reference {
+    /// (z_d(t), z_d'(t)); before t0 the start at rest, after t0 + tau the goal at rest.
+    pub fn at(&self, t: f64) -> (Vec2, Vec2) {
+        let r = (t - self.t0) / self.tau;
+        if r <= 0.0 {
+            return (self.goal + self.curve.point(0.0), Vec2::ZERO);
+        }
+        if r >= 1.0 {
+            return (self.goal, Vec2::ZERO);
+        }
+        let (sigma, rate) = self.law.eval(r);
+        (self.goal + self.curve.point(sigma), self.curve.derivative(sigma) * (rate / self.tau))
+    }
+
+    /// The motion of a robot whose controlled point follows this reference exactly, with
+    /// no disturbance: the heading obeys the zero dynamics theta' = (M^-1 z_d')_omega
+    /// (METHOD.md section 3). RK4 with `steps` steps over [t0, t0 + tau]; `visit` sees
+    /// (t, theta, commands) at every step's start and at the end. Returns the final heading.
+    pub fn nominal(&self, vp: &VirtualPoint, theta0: f64, steps: usize, mut visit: impl FnMut(f64, f64, Command)) -> f64 {
+        let h = self.tau / steps as f64;
+        let command = |t: f64, theta: f64| vp.inverse(theta, self.at(t).1);
+        let mut theta = theta0;
+        for k in 0..steps {
+            let t = self.t0 + k as f64 * h;
+            let k1 = command(t, theta);
+            visit(t, theta, k1);
+            let k2 = command(t + h / 2.0, theta + h / 2.0 * k1.omega).omega;
+            let k3 = command(t + h / 2.0, theta + h / 2.0 * k2).omega;
+            let k4 = command(t + h, theta + h * k3).omega;
+            theta += h / 6.0 * (k1.omega + 2.0 * k2 + 2.0 * k3 + k4);
+        }
+        let end = self.t0 + self.tau;
+        visit(end, theta, command(end, theta));
+        theta
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quintic_is_rest_to_rest() {
+        assert_eq!(TimeLaw::Quintic.eval(0.0), (0.0, 0.0));
+        let (s, ds) = TimeLaw::Quintic.eval(1.0);
+        assert!((s - 1.0).abs() < 1e-15 && ds.abs() < 1e-15);
+        let (s, ds) = TimeLaw::Quintic.eval(0.5);
+        assert!((s - 0.5).abs() < 1e-15 && (ds - 1.875).abs() < 1e-15);
+    }
+
+    #[test]
+    fn derivative_matches_difference_quotient() {
+        let curve = Curve::new(crate::planner::path::Family::Cy, Vec2::new(3.0, 2.0), 0.5, 0.3).unwrap();
+        for law in [TimeLaw::Quintic, TimeLaw::Linear] {
+            let r = Reference { curve, goal: Vec2::new(1.0, -1.0), t0: 2.0, tau: 30.0, law };
+            for t in [3.0, 10.0, 25.0, 31.5] {
+                let h = 1e-6;
+                let fd = (r.at(t + h).0 - r.at(t - h).0) * (0.5 / h);
+                let exact = r.at(t).1;
+                assert!((fd - exact).norm() < 1e-8, "{law:?} t={t}: {fd:?} vs {exact:?}");
+            }
+        }
+    }
+}

@@ -1,0 +1,171 @@
+//! A deterministic native closed loop: the regulator sampled every `step` seconds,
+//! the plant integrated over each step with the commands held, in the same order an
+//! FMI master runs the two FMUs (plant pose -> regulator -> commands -> both step).
+
+use crate::error::{Error, Parameter};
+use crate::geometry::{wrap, Direction, Pose, Vec2};
+use crate::planner::path::Family;
+use crate::planner::Plan;
+use crate::plant::{Command, Disturbance, Unicycle};
+use crate::regulator::{Config, Regulator};
+use serde::{Deserialize, Serialize};
+
+/// A world-frame push velocity added to the position rates over [start, start + duration).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Push {
+    pub start: f64,
+    pub duration: f64,
+    pub velocity: Vec2,
+}
+
+impl Push {
+    /// Whether the push acts over the step starting at `t` of length `h`; the half-step
+    /// margin makes sampled times like 9.999999 count as 10.
+    pub fn active(&self, t: f64, h: f64) -> bool {
+        t >= self.start - h / 2.0 && t < self.start + self.duration - h / 2.0
+    }
+}
+
+/// One closed-loop run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Scenario {
+    pub start: Pose,
+    pub goal: Pose,
+    pub config: Config,
+    pub plant: Unicycle,
+    pub pushes: Vec<Push>,
+    /// Start time t0 (s).
+    pub t0: f64,
+    /// Length of the run (s); it ends at t0 + n step with n = round(duration / step).
+    pub duration: f64,
+    /// Control and communication step (s).
+    pub step: f64,
+}
+
+impl Default for Scenario {
+    /// The paper's first scenario with goal (0, 0, 0): start (3, 2, 180 deg),
+    /// d = (0.1 m/s, -0.1 rad/s), 32 s at 10 ms.
+    fn default() -> Self {
+        Scenario {
+            start: Pose::new(3.0, 2.0, std::f64::consts::PI),
+            goal: Pose::new(0.0, 0.0, 0.0),
+            config: Config::default(),
+            plant: Unicycle { d1: Disturbance::constant(0.1), d2: Disturbance::constant(-0.1), ..Default::default() },
+            pushes: Vec::new(),
+            t0: 0.0,
+            duration: 32.0,
+            step: 0.01,
+        }
+    }
+}
+
+/// The loop's state at one sampling instant.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Record {
+    pub t: f64,
+    pub pose: Pose,
+    pub z: Vec2,
+    pub z_d: Vec2,
+    pub e: Vec2,
+    pub command: Command,
+}
+
+/// How far a pose is from the goal.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PoseErrors {
+    /// Distance of the regulated point (z or the axle centre, per target) from the goal (m).
+    pub position: f64,
+    /// Distance of the axle centre from the goal (m).
+    pub axle: f64,
+    /// Wrapped heading error theta - theta_goal (rad).
+    pub heading: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// At the end of the run.
+    pub end: PoseErrors,
+    /// At the sample nearest t0 + tau.
+    pub at_tau: PoseErrors,
+    /// Mean of |e|^2 over the samples in [t0, t0 + tau] (m^2).
+    pub mse: f64,
+    /// Largest |e| over the run (m).
+    pub max_error: f64,
+    pub family: Family,
+    pub phi: f64,
+    pub direction: Direction,
+    pub path_length: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Outcome {
+    pub plan: Plan,
+    pub trajectory: Vec<Record>,
+    pub summary: Summary,
+}
+
+impl Scenario {
+    fn validate(&self) -> Result<usize, Error> {
+        Parameter::StepSize.check(self.step)?;
+        Parameter::Duration.check(self.duration)?;
+        Parameter::StartTime.check(self.t0)?;
+        self.plant.validate()?;
+        for push in &self.pushes {
+            Parameter::PushVx.check(push.velocity.x)?;
+            Parameter::PushVy.check(push.velocity.y)?;
+        }
+        Ok(((self.duration / self.step).round() as usize).max(1))
+    }
+
+    fn push_at(&self, t: f64) -> Vec2 {
+        self.pushes.iter().filter(|p| p.active(t, self.step)).fold(Vec2::ZERO, |sum, p| sum + p.velocity)
+    }
+}
+
+/// Runs the scenario: plans at t0 from the start pose, then closes the loop.
+pub fn simulate(scenario: &Scenario) -> Result<Outcome, Error> {
+    let steps = scenario.validate()?;
+    let (mut regulator, plan) = Regulator::new(&scenario.config, scenario.start, scenario.goal, scenario.t0)?;
+    let h = scenario.step;
+    let mut pose = scenario.start;
+    let mut trajectory = Vec::with_capacity(steps + 1);
+    for k in 0..=steps {
+        let t = scenario.t0 + k as f64 * h;
+        let tracking = regulator.track(t, &pose);
+        let command = regulator.command(&tracking);
+        let e = tracking.sample.e;
+        trajectory.push(Record { t, pose, z: tracking.z, z_d: tracking.z_d, e, command });
+        if k < steps {
+            pose = scenario.plant.step(pose, t, h, command, scenario.push_at(t));
+            regulator.advance(&tracking, h);
+        }
+    }
+    let summary = summarize(scenario, &regulator, &trajectory);
+    Ok(Outcome { plan, trajectory, summary })
+}
+
+fn summarize(scenario: &Scenario, regulator: &Regulator, trajectory: &[Record]) -> Summary {
+    let goal = scenario.goal;
+    let errors = |r: &Record| PoseErrors {
+        position: (regulator.regulated_point(&r.pose) - goal.position()).norm(),
+        axle: (r.pose.position() - goal.position()).norm(),
+        heading: wrap(r.pose.theta - goal.theta),
+    };
+    let arrival = scenario.t0 + scenario.config.tau;
+    let at_tau = trajectory
+        .iter()
+        .min_by(|a, b| (a.t - arrival).abs().total_cmp(&(b.t - arrival).abs()))
+        .expect("a run has samples");
+    let during: Vec<f64> =
+        trajectory.iter().filter(|r| r.t <= arrival + scenario.step / 2.0).map(|r| r.e.norm_squared()).collect();
+    Summary {
+        end: errors(trajectory.last().expect("a run has samples")),
+        at_tau: errors(at_tau),
+        mse: during.iter().sum::<f64>() / during.len() as f64,
+        max_error: trajectory.iter().map(|r| r.e.norm()).fold(0.0, f64::max),
+        family: regulator.family(),
+        phi: regulator.phi(),
+        direction: regulator.direction(),
+        path_length: regulator.path_length(),
+    }
+}
