@@ -42,6 +42,22 @@ impl Gains {
     }
 }
 
+/// Which tracker; with every gain at hand (as an FMU has them) `gains` picks its pair.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ControllerKind {
+    Pic,
+    Stc,
+}
+
+impl ControllerKind {
+    pub fn gains(self, kp: f64, ki: f64, k1: f64, k2: f64) -> Gains {
+        match self {
+            ControllerKind::Pic => Gains::Pic { kp, ki },
+            ControllerKind::Stc => Gains::Stc { k1, k2 },
+        }
+    }
+}
+
 /// A tracker with its integral state: xi in command units for PIC (the disturbance
 /// estimate: xi -> d), q in the z plane for STC.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

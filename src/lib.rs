@@ -11,9 +11,11 @@
 
 #![forbid(unsafe_code)]
 
+pub mod codes;
 pub mod controller;
 pub mod error;
 pub mod geometry;
+pub mod paper;
 pub mod planner;
 pub mod plant;
 pub mod reference;
@@ -21,7 +23,7 @@ pub mod regulator;
 pub mod sim;
 pub mod virtual_point;
 
-pub use controller::{Controller, Gains};
+pub use controller::{Controller, ControllerKind, Gains};
 pub use error::{Error, Parameter};
 pub use geometry::{Direction, Pose, Vec2};
 pub use planner::path::Family;

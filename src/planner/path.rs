@@ -143,6 +143,19 @@ impl Curve {
         self.free.join(-self.f0, -self.f0 * slope)
     }
 
+    /// d^2P/dsigma^2.
+    pub fn second_derivative(&self, sigma: f64) -> Vec2 {
+        let f = self.free_at(sigma);
+        let [_, c2, c3] = self.c;
+        self.free.join(0.0, self.f0 * self.f0 * (2.0 * c2 + 6.0 * f * c3))
+    }
+
+    /// Signed curvature (1/m), positive turning left along the direction of travel.
+    pub fn curvature(&self, sigma: f64) -> f64 {
+        let d = self.derivative(sigma);
+        d.cross(self.second_derivative(sigma)) / d.norm().powi(3)
+    }
+
     /// Arc length: composite 5-point Gauss-Legendre quadrature of |P'|.
     pub fn length(&self) -> f64 {
         const PANELS: usize = 8;

@@ -1,0 +1,85 @@
+//! Algorithm 2 (METHOD.md section 7): along every kept candidate, the zero dynamics
+//! carry the heading to theta_f's side: forward candidates travel along theta_f at the
+//! goal, backward ones against it, and in both the robot ends facing theta_f.
+//!
+//! The zero dynamics turn the heading towards the tangent at a rate of 1/l per metre,
+//! so they can keep up with a path only where l times its curvature stays below 1;
+//! a path that turns tighter near the goal leaves the heading behind whatever the
+//! direction (the paper's planner is poor there, METHOD.md section 11). The property is
+//! checked on the candidates that meet that premise, and the test insists that most do.
+
+use posereg::geometry::{u, Direction, Pose};
+use posereg::planner::path::Curve;
+use posereg::planner::{plan, point_goal, Options, Target, Verdict};
+use posereg::reference::{Reference, TimeLaw};
+use posereg::virtual_point::VirtualPoint;
+use proptest::prelude::*;
+use std::f64::consts::PI;
+
+const L: f64 = 0.1;
+
+fn gentle(curve: &Curve) -> bool {
+    (0..=400).all(|k| L * curve.curvature(k as f64 / 400.0).abs() <= 0.9)
+}
+
+/// (kept candidates meeting the premise, kept candidates)
+fn check(start: Pose, theta_f: f64, target: Target) -> Result<(usize, usize), TestCaseError> {
+    let goal = Pose::new(0.0, 0.0, theta_f);
+    let options = Options { target, ..Options::default() };
+    let Ok(p) = plan(start, goal, L, 30.0, 0.0, &options) else { return Ok((0, 0)) };
+    let kept: Vec<_> = p.candidates.iter().filter(|c| c.verdict == Verdict::Admissible).collect();
+    let mut checked = 0;
+    for c in &kept {
+        let curve = c.curve.unwrap();
+        let travel = curve.derivative(1.0);
+        let along = travel.dot(u(theta_f)) / travel.norm();
+        match c.pass {
+            Direction::Forward => prop_assert!(along > 0.99, "forward travels along theta_f: {along}"),
+            Direction::Backward => prop_assert!(along < -0.99, "backward travels against theta_f: {along}"),
+        }
+        if !gentle(&curve) {
+            continue;
+        }
+        checked += 1;
+        let reference =
+            Reference { curve, goal: point_goal(&goal, L, c.pass, target), t0: 0.0, tau: 30.0, law: TimeLaw::Quintic };
+        let theta_end = reference.nominal(&VirtualPoint { l: L, direction: c.pass }, start.theta, 4000, |_, _, _| {});
+        prop_assert!(
+            (theta_end - theta_f).cos() > 0.0,
+            "{:?} {:?} phi {:?}: heading ends at {:.1} deg, goal {:.1} deg",
+            c.family,
+            c.pass,
+            c.phi,
+            theta_end.to_degrees(),
+            theta_f.to_degrees()
+        );
+    }
+    Ok((checked, kept.len()))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn kept_candidates_end_on_the_goal_headings_side(
+        r in 1.0..6.0f64, bearing in -PI..PI, theta0 in -PI..PI, theta_f in -PI..PI, axle in any::<bool>(),
+    ) {
+        let start = Pose::new(r * bearing.cos(), r * bearing.sin(), theta0);
+        check(start, theta_f, if axle { Target::Axle } else { Target::VirtualPoint })?;
+    }
+}
+
+#[test]
+fn most_kept_candidates_meet_the_premise() {
+    let (mut checked, mut kept) = (0, 0);
+    for i in 0..12 {
+        for j in 0..12 {
+            let bearing = i as f64 * PI / 6.0 + 0.1;
+            let start = Pose::new(3.0 * bearing.cos(), 3.0 * bearing.sin(), j as f64 * 0.5);
+            let (c, k) = check(start, j as f64 * PI / 6.0 - 1.0, Target::Axle).unwrap();
+            checked += c;
+            kept += k;
+        }
+    }
+    assert!(kept > 1000 && checked * 2 > kept, "{checked} of {kept} kept candidates are gentle");
+}

@@ -1,0 +1,104 @@
+//! Every candidate family passes through its start and the goal with the right
+//! tangents; singular inputs are refused, never evaluated (METHOD.md section 6).
+
+use posereg::geometry::{u, Vec2};
+use posereg::planner::path::{Curve, Family, Singularity};
+use posereg::{plan, Options, Pose};
+use proptest::prelude::*;
+use std::f64::consts::{FRAC_PI_2, PI};
+
+const FAMILIES: [Family; 4] = [Family::Qy, Family::Qx, Family::Cy, Family::Cx];
+
+fn parallel(a: Vec2, b: Vec2) -> bool {
+    a.cross(b).abs() <= 1e-9 * a.norm() * b.norm()
+}
+
+fn check_curve(family: Family, start: Vec2, theta_f: f64, phi: f64) -> Result<(), TestCaseError> {
+    match Curve::new(family, start, theta_f, phi) {
+        Ok(c) => {
+            let scale = start.norm();
+            prop_assert!((c.point(0.0) - start).norm() <= 1e-9 * scale, "start {:?} vs {:?}", c.point(0.0), start);
+            prop_assert_eq!(c.point(1.0), Vec2::ZERO);
+            prop_assert!(parallel(c.derivative(1.0), u(theta_f)), "goal tangent {:?}", c.derivative(1.0));
+            if family.is_cubic() {
+                prop_assert!(parallel(c.derivative(0.0), u(phi)), "start tangent {:?}", c.derivative(0.0));
+            }
+            let length = c.length();
+            prop_assert!(length.is_finite() && length >= scale * (1.0 - 1e-9), "length {length} < {scale}");
+            for k in 0..=20 {
+                let s = k as f64 / 20.0;
+                prop_assert!(c.point(s).is_finite() && c.derivative(s).is_finite());
+            }
+        }
+        Err(why) => {
+            let axis_x = matches!(family, Family::Qy | Family::Cy);
+            let along = |a: f64| if axis_x { a.cos() } else { a.sin() };
+            let free = if axis_x { start.x } else { start.y };
+            let singular = match why {
+                Singularity::GoalHeading => along(theta_f).abs() < 1e-9,
+                Singularity::StartOnAxis => free.abs() <= 1e-9 * start.norm(),
+                Singularity::StartAngle => family.is_cubic() && along(phi).abs() < 1e-9,
+            };
+            prop_assert!(singular, "{family:?} refused {start:?} {theta_f} {phi} as {why:?}");
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    #[test]
+    fn candidates_join_start_and_goal_with_the_right_tangents(
+        x in -10.0..10.0f64, y in -10.0..10.0f64, theta_f in -PI..PI, k in 0usize..=18,
+    ) {
+        prop_assume!(x.hypot(y) > 1e-3);
+        let phi = k as f64 * 10f64.to_radians();
+        for family in FAMILIES {
+            check_curve(family, Vec2::new(x, y), theta_f, phi)?;
+        }
+    }
+
+    #[test]
+    fn axis_aligned_goals_and_starts_are_refused_or_exact(
+        x in -10.0..10.0f64, y in -10.0..10.0f64, q in -2i32..=2, on_axis in 0u8..3, phi in 0.0..PI,
+    ) {
+        // goal headings at multiples of 90 deg and starts on an axis: the singular edges
+        let theta_f = q as f64 * FRAC_PI_2;
+        let start = match on_axis { 0 => Vec2::new(0.0, y), 1 => Vec2::new(x, 0.0), _ => Vec2::new(x, y) };
+        prop_assume!(start.norm() > 1e-3);
+        for family in FAMILIES {
+            check_curve(family, start, theta_f, phi)?;
+        }
+    }
+
+    #[test]
+    fn plans_contain_no_nan(
+        x in -6.0..6.0f64, y in -6.0..6.0f64, theta0 in -PI..PI, q in -2i32..=2, theta_f in -PI..PI, snap in any::<bool>(),
+    ) {
+        let theta_f = if snap { q as f64 * FRAC_PI_2 } else { theta_f };
+        let start = Pose::new(x, y, theta0);
+        if let Ok(p) = plan(start, Pose::new(0.0, 0.0, theta_f), 0.1, 30.0, 0.0, &Options::default()) {
+            for c in &p.candidates {
+                prop_assert_eq!(c.curve.is_none(), matches!(c.verdict, posereg::planner::Verdict::Singular(_)));
+                for v in [c.length, c.slope_error, c.phi].into_iter().flatten() {
+                    prop_assert!(v.is_finite());
+                }
+            }
+            prop_assert!(p.phi.is_finite() && p.length.is_finite());
+            for k in 0..=30 {
+                let (z, dz) = p.reference.at(k as f64);
+                prop_assert!(z.is_finite() && dz.is_finite());
+            }
+        }
+    }
+}
+
+#[test]
+fn the_paper_grid_has_forty_candidates_a_pass() {
+    let p = plan(Pose::new(3.0, 2.0, PI), Pose::new(0.0, 0.0, 0.0), 0.1, 30.0, 0.0, &Options::default()).unwrap();
+    assert_eq!(p.candidates.len(), 80);
+    // theta_f = 0: both Q_x and C_x are singular (sin theta_f = 0), and C_y at phi = 90 deg
+    let singular = p.candidates.iter().filter(|c| c.curve.is_none()).count();
+    assert_eq!(singular, 2 * (1 + 19 + 1));
+}
