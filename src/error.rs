@@ -18,6 +18,9 @@ pub enum Parameter {
     X,
     Y,
     Theta,
+    X0,
+    Y0,
+    Theta0,
     PhiStep,
     Lookahead,
     LengthFactor,
@@ -91,6 +94,9 @@ impl Parameter {
             X => "x",
             Y => "y",
             Theta => "theta",
+            X0 => "x0",
+            Y0 => "y0",
+            Theta0 => "theta0",
             PhiStep => "phi_step",
             Lookahead => "lookahead",
             LengthFactor => "length_factor",
@@ -118,10 +124,15 @@ impl Parameter {
             PhiStep => Rule::PhiStep,
             Lookahead => Rule::OpenUnit,
             LengthFactor => Rule::AtLeastOne,
-            XGoal | YGoal | ThetaGoal | X | Y | Theta | D1 | D2 | PushVx | PushVy | StartTime => {
+            XGoal | YGoal | ThetaGoal | X | Y | Theta | X0 | Y0 | Theta0 | D1 | D2 | PushVx | PushVy | StartTime => {
                 Rule::Finite
             }
         }
+    }
+
+    /// A limit where 0 means "none" (the FMUs' and the command line's convention).
+    pub fn limit(self, value: f64) -> Result<Option<f64>, Error> {
+        Ok(Some(self.check(value)?).filter(|&v| v > 0.0))
     }
 
     /// `Ok(value)` when the value obeys the parameter's rule.

@@ -16,7 +16,7 @@ pub mod variables;
 
 pub use api::*;
 pub use instance::{Log, State};
-pub use variables::{model_description, model_description_xml, Experiment, Variable};
+pub use variables::{model_description, model_description_xml, print_description, Experiment, Variable};
 
 use serde::{de::DeserializeOwned, Serialize};
 

@@ -3,6 +3,7 @@
 //! get/set dispatch are all derived from this table.
 
 use crate::Model;
+use std::marker::PhantomData;
 use model_description::{
     has_display_unit, standard_log_categories, unit_definitions, Causality, CoSimulation, DefaultExperiment, Initial,
     IntegerType, ModelDescription, ModelStructure, ModelVariables, RealType, ScalarVariable, Unknown, Unknowns,
@@ -37,30 +38,31 @@ pub struct Variable<M> {
 }
 
 /// A variable whose role is chosen and whose type is not yet.
-pub struct Declared {
+pub struct Declared<M> {
     name: &'static str,
     description: &'static str,
     role: Role,
+    model: PhantomData<M>,
 }
 
-impl Declared {
+impl<M> Declared<M> {
     /// A Real parameter or input.
-    pub fn real<M>(self, unit: &'static str, get: fn(&M) -> f64, set: fn(&mut M, f64)) -> Variable<M> {
+    pub fn real(self, unit: &'static str, get: fn(&M) -> f64, set: fn(&mut M, f64)) -> Variable<M> {
         self.with(Access::Real { get, set: Some(set), unit: unit_option(unit), display_unit: None })
     }
     /// An Integer parameter or input.
-    pub fn integer<M>(self, get: fn(&M) -> i32, set: fn(&mut M, i32) -> Result<(), String>) -> Variable<M> {
+    pub fn integer(self, get: fn(&M) -> i32, set: fn(&mut M, i32) -> Result<(), String>) -> Variable<M> {
         self.with(Access::Integer { get, set: Some(set), min: None, max: None })
     }
     /// A Real output.
-    pub fn real_output<M>(self, unit: &'static str, get: fn(&M) -> f64) -> Variable<M> {
+    pub fn real_output(self, unit: &'static str, get: fn(&M) -> f64) -> Variable<M> {
         self.with(Access::Real { get, set: None, unit: unit_option(unit), display_unit: None })
     }
     /// An Integer output.
-    pub fn integer_output<M>(self, get: fn(&M) -> i32) -> Variable<M> {
+    pub fn integer_output(self, get: fn(&M) -> i32) -> Variable<M> {
         self.with(Access::Integer { get, set: None, min: None, max: None })
     }
-    fn with<M>(self, access: Access<M>) -> Variable<M> {
+    fn with(self, access: Access<M>) -> Variable<M> {
         Variable { name: self.name, description: self.description, role: self.role, access, min: None, max: None }
     }
 }
@@ -70,15 +72,15 @@ fn unit_option(unit: &'static str) -> Option<&'static str> {
 }
 
 impl<M> Variable<M> {
-    pub fn parameter(name: &'static str, description: &'static str) -> Declared {
-        Declared { name, description, role: Role::Parameter }
+    pub fn parameter(name: &'static str, description: &'static str) -> Declared<M> {
+        Declared { name, description, role: Role::Parameter, model: PhantomData }
     }
-    pub fn input(name: &'static str, description: &'static str) -> Declared {
-        Declared { name, description, role: Role::Input }
+    pub fn input(name: &'static str, description: &'static str) -> Declared<M> {
+        Declared { name, description, role: Role::Input, model: PhantomData }
     }
     /// An output that does not depend on the inputs at the same instant.
-    pub fn output(name: &'static str, description: &'static str) -> Declared {
-        Declared { name, description, role: Role::Output { feedthrough: false, discrete: false } }
+    pub fn output(name: &'static str, description: &'static str) -> Declared<M> {
+        Declared { name, description, role: Role::Output { feedthrough: false, discrete: false }, model: PhantomData }
     }
 
     /// The output depends directly on the inputs (direct feedthrough).
@@ -246,4 +248,18 @@ fn check_table<M>(table: &[Variable<M>]) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// Writes the model description to standard output (for a model's description binary).
+pub fn print_description<M: Model>() -> std::process::ExitCode {
+    match model_description_xml::<M>() {
+        Ok(xml) => {
+            print!("{xml}");
+            std::process::ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("{}: {e}", M::NAME);
+            std::process::ExitCode::FAILURE
+        }
+    }
 }
