@@ -28,10 +28,10 @@ pub enum Gains {
 }
 
 impl Gains {
-    /// The paper's PIC gains, kp = ki = 1.5.
-    pub const PAPER_PIC: Gains = Gains::Pic { kp: 1.5, ki: 1.5 };
-    /// The paper's STC gains, k1 = 0.6, k2 = 0.03.
-    pub const PAPER_STC: Gains = Gains::Stc { k1: 0.6, k2: 0.03 };
+    /// The paper's PIC gains.
+    pub const PAPER_PIC: Gains = Gains::Pic { kp: GainSet::PAPER.kp, ki: GainSet::PAPER.ki };
+    /// The paper's STC gains.
+    pub const PAPER_STC: Gains = Gains::Stc { k1: GainSet::PAPER.k1, k2: GainSet::PAPER.k2 };
 
     /// Every gain multiplied by `k` (the paper doubles them for its fast runs).
     pub fn scaled(self, k: f64) -> Gains {
@@ -49,11 +49,24 @@ pub enum ControllerKind {
     Stc,
 }
 
-impl ControllerKind {
-    pub fn gains(self, kp: f64, ki: f64, k1: f64, k2: f64) -> Gains {
-        match self {
-            ControllerKind::Pic => Gains::Pic { kp, ki },
-            ControllerKind::Stc => Gains::Stc { k1, k2 },
+/// All four gains, as an FMU holds them whichever tracker is chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GainSet {
+    pub kp: f64,
+    pub ki: f64,
+    pub k1: f64,
+    pub k2: f64,
+}
+
+impl GainSet {
+    /// The paper's gains: kp = ki = 1.5, k1 = 0.6, k2 = 0.03.
+    pub const PAPER: GainSet = GainSet { kp: 1.5, ki: 1.5, k1: 0.6, k2: 0.03 };
+
+    /// The pair the chosen tracker uses.
+    pub fn select(&self, kind: ControllerKind) -> Gains {
+        match kind {
+            ControllerKind::Pic => Gains::Pic { kp: self.kp, ki: self.ki },
+            ControllerKind::Stc => Gains::Stc { k1: self.k1, k2: self.k2 },
         }
     }
 }

@@ -23,7 +23,7 @@ pub mod regulator;
 pub mod sim;
 pub mod virtual_point;
 
-pub use controller::{Controller, ControllerKind, Gains};
+pub use controller::{Controller, ControllerKind, GainSet, Gains};
 pub use error::{Error, Parameter};
 pub use geometry::{Direction, Pose, Vec2};
 pub use planner::path::Family;

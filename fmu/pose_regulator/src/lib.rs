@@ -5,7 +5,7 @@
 
 use fmi2_export::{export_fmi2, Experiment, Log, Model, Phase, Variable};
 use posereg::geometry::wrap;
-use posereg::{Config, ControllerKind, Gains, DirectionMode, Options, Parameter, Pose, Regulator, Target, TimeLaw};
+use posereg::{Config, ControllerKind, GainSet, DirectionMode, Options, Parameter, Pose, Regulator, Target, TimeLaw};
 use serde::{Deserialize, Serialize};
 
 /// The outputs, kept between reads.
@@ -29,10 +29,7 @@ struct Outputs {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PoseRegulator {
     controller: ControllerKind,
-    kp: f64,
-    ki: f64,
-    k1: f64,
-    k2: f64,
+    gains: GainSet,
     l: f64,
     tau: f64,
     goal: Pose,
@@ -54,15 +51,9 @@ impl Default for PoseRegulator {
     /// The paper's parameters; goal (0, 0, 0).
     fn default() -> Self {
         let config = Config::default();
-        let (Gains::Pic { kp, ki }, Gains::Stc { k1, k2 }) = (Gains::PAPER_PIC, Gains::PAPER_STC) else {
-            unreachable!("the paper's gains are one PIC and one STC set")
-        };
         PoseRegulator {
             controller: ControllerKind::Pic,
-            kp,
-            ki,
-            k1,
-            k2,
+            gains: GainSet::PAPER,
             l: config.l,
             tau: config.tau,
             goal: Pose::default(),
@@ -86,7 +77,7 @@ impl PoseRegulator {
         Ok(Config {
             l: self.l,
             tau: self.tau,
-            gains: self.controller.gains(self.kp, self.ki, self.k1, self.k2),
+            gains: self.gains.select(self.controller),
             planner: Options {
                 direction_mode: self.direction_mode,
                 target: self.target,
@@ -150,10 +141,10 @@ impl Model for PoseRegulator {
             V::parameter("controller", "Tracker: 1 PIC, 2 STC")
                 .integer(|m| m.controller.code(), |m, v| Ok(m.controller = code(ControllerKind::from_code(v))?))
                 .range(1, 2),
-            V::parameter("kp", "PIC proportional gain").real("1/s", |m| m.kp, |m, v| m.kp = v).bounds(gain.0, gain.1),
-            V::parameter("ki", "PIC integral gain").real("1/s2", |m| m.ki, |m, v| m.ki = v).bounds(gain.0, gain.1),
-            V::parameter("k1", "STC gain k1 (m^1/2/s)").real("", |m| m.k1, |m, v| m.k1 = v).bounds(gain.0, gain.1),
-            V::parameter("k2", "STC gain k2 (m/s2)").real("", |m| m.k2, |m, v| m.k2 = v).bounds(gain.0, gain.1),
+            V::parameter("kp", "PIC proportional gain").real("1/s", |m| m.gains.kp, |m, v| m.gains.kp = v).bounds(gain.0, gain.1),
+            V::parameter("ki", "PIC integral gain").real("1/s2", |m| m.gains.ki, |m, v| m.gains.ki = v).bounds(gain.0, gain.1),
+            V::parameter("k1", "STC gain k1 (m^1/2/s)").real("", |m| m.gains.k1, |m, v| m.gains.k1 = v).bounds(gain.0, gain.1),
+            V::parameter("k2", "STC gain k2 (m/s2)").real("", |m| m.gains.k2, |m, v| m.gains.k2 = v).bounds(gain.0, gain.1),
             V::parameter("l", "Distance of the virtual point from the axle, > 0").real("m", |m| m.l, |m, v| m.l = v),
             V::parameter("tau", "Arrival time after the start time, > 0").real("s", |m| m.tau, |m, v| m.tau = v),
             V::parameter("x_goal", "Goal x").real("m", |m| m.goal.x, |m, v| m.goal.x = v),
