@@ -110,6 +110,7 @@ fn demo() -> Result {
 fn test() -> Result {
     let started = Instant::now();
     run(cargo().args(["test", "--workspace", "--release"]))?;
+    run(cargo().args(["build", "--release", "-p", "posereg-cli"]))?; // the Python tests compare with it
     fmu()?;
     let python = venv()?;
     run(Command::new(python)
