@@ -208,15 +208,19 @@ pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReferen
     call::<M>(c, "fmi2SetString", |i| i.no_variables_of("String", slice(vr, n)?, false))
 }
 
+/// Puts a snapshot into the importer's slot: a state it passes back is overwritten in
+/// place (FMI 2.0 section 2.1.8), a null one gets a new allocation.
+unsafe fn store<M: Model>(slot: &mut fmi2FMUstate, snapshot: Snapshot<M>) {
+    match (*slot as *mut Snapshot<M>).as_mut() {
+        Some(existing) => *existing = snapshot,
+        None => *slot = Box::into_raw(Box::new(snapshot)) as fmi2FMUstate,
+    }
+}
+
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     call::<M>(c, "fmi2GetFMUstate", |i| {
         i.require_any_but_fatal()?;
-        let slot = out(state)?;
-        let copy = i.now.clone();
-        match (*slot as *mut Snapshot<M>).as_mut() {
-            Some(existing) => *existing = copy,
-            None => *slot = Box::into_raw(Box::new(copy)) as fmi2FMUstate,
-        }
+        store(out(state)?, i.now.clone());
         Ok(fmi2OK)
     })
 }
@@ -264,11 +268,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstat
 pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
     call::<M>(c, "fmi2DeSerializeFMUstate", |i| {
         let snapshot = i.deserialize_state(slice(bytes as *const u8, size)?)?;
-        let slot = out(state)?;
-        if !slot.is_null() {
-            drop(Box::from_raw(*slot as *mut Snapshot<M>));
-        }
-        *slot = Box::into_raw(Box::new(snapshot)) as fmi2FMUstate;
+        store(out(state)?, snapshot);
         Ok(fmi2OK)
     })
 }

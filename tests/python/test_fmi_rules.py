@@ -1,0 +1,226 @@
+"""The rules a real FMU follows (FMI.md): state machine, GUID check, bad input refused
+with a message that names it, outputs in initialization mode, FMU state round trips,
+reset, variable steps, logging. Messages arrive through fmpy's default logger, which
+prints them to stdout."""
+
+import math
+
+import pytest
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave
+
+from cosim import PLANT, REGULATOR, Run, Slave, closed_loop, native, unpacked
+
+DEG = math.pi / 180
+START = {"x": 3.0, "y": 2.0, "theta": math.pi}
+
+
+def initialized(**parameters):
+    """A regulator planned from the paper's start, at t = 0."""
+    reg = Slave(REGULATOR, "reg")
+    reg.set(**parameters)
+    reg.fmu.setupExperiment(startTime=0.0, stopTime=32.0)
+    reg.fmu.enterInitializationMode()
+    reg.set(**START)
+    reg.fmu.exitInitializationMode()
+    return reg
+
+
+def fails(call, capsys, *fragments):
+    with pytest.raises(FMICallException):
+        call()
+    out = capsys.readouterr().out
+    for fragment in fragments:
+        assert fragment in out, out
+    return out
+
+
+def test_calls_out_of_sequence_are_refused(capsys):
+    reg = Slave(REGULATOR, "reg")
+    fails(lambda: reg.fmu.doStep(0.0, 0.01), capsys, "[ERROR] fmi2DoStep: illegal call sequence")
+    reg.fmu.reset()
+    fails(lambda: reg.fmu.exitInitializationMode(), capsys, "illegal call sequence")
+    reg.fmu.reset()
+    fails(lambda: reg.get("v"), capsys, "fmi2GetReal: illegal call sequence")
+    reg.fmu.freeInstance()
+
+
+def test_a_wrong_guid_is_refused(capsys):
+    md, directory = unpacked(REGULATOR)
+    fmu = FMU2Slave(guid="{00000000-0000-0000-0000-000000000000}", unzipDirectory=directory,
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="wrong")
+    with pytest.raises(Exception, match="Failed to instantiate"):
+        fmu.instantiate()
+    assert "GUID mismatch" in capsys.readouterr().out
+    fmu.freeLibrary()
+
+
+def test_bad_parameters_are_named(capsys):
+    reg = Slave(REGULATOR, "reg")
+    fails(lambda: reg.set(controller=3), capsys, "invalid option controller = 3")
+    reg.fmu.freeInstance()
+    for name, value, message in [("l", 0.0, "invalid parameter l = 0"), ("tau", -1.0, "invalid parameter tau = -1"),
+                                 ("lookahead", 1.5, "invalid parameter lookahead = 1.5"),
+                                 ("kp", -1.0, "invalid parameter kp = -1")]:
+        reg = Slave(REGULATOR, "reg")
+        reg.set(**{name: value})
+        reg.fmu.setupExperiment(startTime=0.0)
+        reg.fmu.enterInitializationMode()
+        reg.set(**START)
+        fails(reg.fmu.exitInitializationMode, capsys, "cannot plan", message)
+        reg.fmu.freeInstance()
+
+
+def test_planning_failures_are_errors_not_nan(capsys):
+    reg = Slave(REGULATOR, "reg")
+    reg.fmu.setupExperiment(startTime=0.0)
+    reg.fmu.enterInitializationMode()
+    reg.set(x=0.0, y=2.0, theta=0.0)  # beside the goal (0, 0, 0)
+    fails(reg.fmu.exitInitializationMode, capsys, "beside the goal")
+    reg.fmu.freeInstance()
+    reg = Slave(REGULATOR, "reg")
+    reg.set(v_max=0.1)
+    reg.fmu.enterInitializationMode()
+    reg.set(**START)
+    fails(reg.fmu.exitInitializationMode, capsys, "tau = 30 s is too short")
+    reg.fmu.freeInstance()
+
+
+def test_non_finite_inputs_are_refused(capsys):
+    reg = initialized()
+    fails(lambda: reg.set(x=float("nan")), capsys, "'x' = NaN: values must be finite")
+    reg.fmu.freeInstance()
+
+
+def test_fixed_parameters_cannot_change_after_initialization(capsys):
+    reg = initialized()
+    fails(lambda: reg.set(kp=2.0), capsys, "parameter 'kp' is fixed")
+    reg.fmu.freeInstance()
+
+
+def test_outputs_cannot_be_set(capsys):
+    reg = initialized()
+    fails(lambda: reg.set(v=1.0), capsys, "'v' is an output")
+    reg.fmu.freeInstance()
+
+
+def test_outputs_in_initialization_mode_follow_the_inputs_of_that_moment(capsys):
+    reg = Slave(REGULATOR, "reg")
+    reg.fmu.setupExperiment(startTime=0.0)
+    reg.fmu.enterInitializationMode()
+    # the start inputs (0, 0, 0) are the goal: nothing to plan yet, the outputs hold still
+    assert reg.get("v", "omega", "family") == [0.0, 0.0, 0]
+    assert "[WARNING] outputs hold still" in capsys.readouterr().out
+    reg.set(**START)
+    z1, z2, family, direction = reg.get("z1", "z2", "family", "direction")
+    assert (family, direction) == (3, -1)  # the default scenario's plan: C_y, backward
+    assert (z1, z2) == pytest.approx((3.1, 2.0))
+    reg.fmu.exitInitializationMode()
+    assert reg.get("z1", "family") == pytest.approx([3.1, 3])
+    reg.fmu.freeInstance()
+
+
+def steps(reg, t0, n, h=0.01):
+    """n steps with a fixed pose input; the commands along the way."""
+    out = []
+    for k in range(n):
+        reg.set(x=3.0 - 0.001 * k, y=2.0, theta=math.pi)
+        out.append(reg.get("v", "omega"))
+        reg.fmu.doStep(t0 + k * h, h)
+    return out
+
+
+def test_fmu_state_round_trips_exactly():
+    reg = initialized(controller=2)
+    steps(reg, 0.0, 100)
+    state = reg.fmu.getFMUstate()
+    first = steps(reg, 1.0, 100)
+    reg.fmu.setFMUstate(state)
+    assert steps(reg, 1.0, 100) == first
+    data = reg.fmu.serializeFMUstate(state)
+    reg.fmu.freeFMUstate(state)
+    restored = reg.fmu.deSerializeFMUstate(data)
+    reg.fmu.setFMUstate(restored)
+    assert steps(reg, 1.0, 100) == first
+    reg.fmu.freeFMUstate(restored)
+    reg.fmu.freeInstance()
+
+
+def test_serialized_state_of_another_fmu_is_refused(capsys):
+    plant = Slave(PLANT, "plant")
+    plant.fmu.enterInitializationMode()
+    data = plant.fmu.serializeFMUstate(plant.fmu.getFMUstate())
+    reg = initialized()
+    fails(lambda: reg.fmu.deSerializeFMUstate(data), capsys, "does not belong to this FMU")
+    reg.fmu.freeInstance()
+    plant.fmu.freeInstance()
+
+
+def test_reset_returns_to_start_values():
+    reg = initialized(controller=2, theta_goal=150 * DEG)
+    first = steps(reg, 0.0, 50)
+    reg.fmu.reset()
+    reg.set(controller=2, theta_goal=150 * DEG)
+    reg.fmu.setupExperiment(startTime=0.0)
+    reg.fmu.enterInitializationMode()
+    reg.set(**START)
+    reg.fmu.exitInitializationMode()
+    assert steps(reg, 0.0, 50) == first
+    reg.fmu.reset()
+    reg.fmu.enterInitializationMode()
+    assert reg.get("controller", "kp") == [1, 1.5], "start values again"
+    reg.fmu.freeInstance()
+
+
+def test_communication_points_are_checked(capsys):
+    reg = initialized()
+    fails(lambda: reg.fmu.doStep(0.5, 0.01), capsys, "communication point 0.5 is not the instance's time 0")
+    reg.fmu.freeInstance()
+    reg = initialized()
+    fails(lambda: reg.fmu.doStep(0.0, -0.01), capsys, "step size -0.01 must be a positive")
+    reg.fmu.freeInstance()
+    reg = initialized()
+    fails(lambda: reg.fmu.doStep(0.0, 40.0), capsys, "would pass the stop time 32")
+    reg.fmu.freeInstance()
+
+
+def test_variable_step_sizes():
+    plant = Slave(PLANT, "plant")
+    reg = Slave(REGULATOR, "reg")
+    for s in (plant, reg):
+        s.fmu.setupExperiment(startTime=0.0, stopTime=32.0)
+        s.fmu.enterInitializationMode()
+    reg.set(**dict(zip(("x", "y", "theta"), plant.get("x", "y", "theta"))))
+    for s in (plant, reg):
+        s.fmu.exitInitializationMode()
+    t, k = 0.0, 0
+    while t < 32.0 - 1e-9:
+        h = min((0.005, 0.01, 0.02)[k % 3], 32.0 - t)
+        pose = plant.get("x", "y", "theta")
+        reg.set(x=pose[0], y=pose[1], theta=pose[2])
+        v, omega = reg.get("v", "omega")
+        plant.set(v=v, omega=omega)
+        reg.fmu.doStep(t, h)
+        plant.fmu.doStep(t, h)
+        t, k = t + h, k + 1
+    x, y, theta = plant.get("x", "y", "theta")
+    assert math.hypot(x, y) < 0.01 and abs(math.remainder(theta, 2 * math.pi)) < 5 * DEG
+    assert plant.fmu.getRealStatus(2) == pytest.approx(32.0)  # fmi2LastSuccessfulTime
+    for s in (reg, plant):
+        s.free()
+
+
+def test_planning_is_logged_when_logging_is_on(capsys):
+    reg = Slave(REGULATOR, "reg", logging_on=True)
+    reg.fmu.enterInitializationMode()
+    reg.set(**START)
+    reg.fmu.exitInitializationMode()
+    assert "[OK] planned from (3, 2, 3.14" in capsys.readouterr().out
+    fails(lambda: reg.fmu.setDebugLogging(True, ["logNothing"]), capsys, "unknown log category 'logNothing'")
+    reg.fmu.freeInstance()
+
+
+def test_unsupported_functions_return_errors(capsys):
+    reg = initialized()
+    fails(lambda: reg.fmu.getDirectionalDerivative([21], [18], [1.0]), capsys, "not provided")
+    reg.fmu.freeInstance()
