@@ -1,0 +1,265 @@
+//! The generic layer on a toy model, through its C entry points: GUID check, state
+//! machine, panic containment, logging categories with the importer's environment,
+//! FMU state serialization, and the description derived from the table.
+
+use fmi2_export::ffi::*;
+use fmi2_export::{self as api, model_description_xml, Experiment, Log, Model, Phase, Variable};
+use serde::{Deserialize, Serialize};
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::ptr;
+
+/// y = gain * u; `steps` counts steps; u = 13 makes a step panic.
+#[derive(Clone, Default, Serialize, Deserialize)]
+struct Toy {
+    gain: f64,
+    mode: i32,
+    u: f64,
+    y: f64,
+    steps: i32,
+}
+
+impl Model for Toy {
+    const NAME: &'static str = "Toy";
+    const DESCRIPTION: &'static str = "a test model";
+    const DEFAULT_EXPERIMENT: Experiment = Experiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
+
+    fn variables() -> Vec<Variable<Self>> {
+        type V = Variable<Toy>;
+        vec![
+            V::parameter("gain", "gain").real("1", |m| m.gain, |m, v| m.gain = v),
+            V::parameter("mode", "0 or 1")
+                .integer(|m| m.mode, |m, v| if (0..=1).contains(&v) { Ok(m.mode = v) } else { Err(format!("mode {v} is not 0 or 1")) })
+                .range(0, 1),
+            V::input("u", "input").real("m", |m| m.u, |m, v| m.u = v),
+            V::output("y", "gain * u").real_output("m", |m| m.y).feedthrough(),
+            V::output("steps", "steps taken").integer_output(|m| m.steps).discrete(),
+        ]
+    }
+    fn exit_initialization(&mut self, _start: f64, log: &mut Log) -> Result<(), String> {
+        log.event("toy initialized");
+        Ok(())
+    }
+    fn calculate(&mut self, _time: f64, _phase: Phase, _log: &mut Log) -> Result<(), String> {
+        self.y = self.gain * self.u;
+        Ok(())
+    }
+    fn do_step(&mut self, _time: f64, _h: f64, log: &mut Log) -> Result<(), String> {
+        assert!(self.u != 13.0, "unlucky input");
+        if self.u < 0.0 {
+            log.warning("negative input");
+        }
+        self.steps += 1;
+        Ok(())
+    }
+}
+
+/// What the logger saw: (instance name, status, category, message).
+#[derive(Default)]
+struct Recorder {
+    messages: Vec<(String, c_int, String, String)>,
+}
+
+impl Recorder {
+    fn contains(&self, status: c_int, category: &str, fragment: &str) -> bool {
+        self.messages.iter().any(|(_, s, c, m)| *s == status && c == category && m.contains(fragment))
+    }
+}
+
+/// Receives the layer's ("%s", message) calls. Declared without the C variadic tail
+/// (stable Rust cannot define one); on x86-64 System V the call through the variadic
+/// pointer type passes the same registers.
+unsafe extern "C" fn record(env: *mut c_void, name: fmi2String, status: c_int, category: fmi2String, format: fmi2String, message: fmi2String) {
+    assert_eq!(CStr::from_ptr(format).to_str().unwrap(), "%s");
+    let text = |p: fmi2String| CStr::from_ptr(p).to_string_lossy().into_owned();
+    (*(env as *mut Recorder)).messages.push((text(name), status, text(category), text(message)));
+}
+
+fn callbacks(recorder: &mut Recorder) -> fmi2CallbackFunctions {
+    type Fixed = unsafe extern "C" fn(*mut c_void, fmi2String, c_int, fmi2String, fmi2String, fmi2String);
+    type Variadic = unsafe extern "C" fn(*mut c_void, fmi2String, c_int, fmi2String, fmi2String, ...);
+    fmi2CallbackFunctions {
+        logger: Some(unsafe { std::mem::transmute::<Fixed, Variadic>(record) }),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: recorder as *mut Recorder as *mut c_void,
+    }
+}
+
+fn guid() -> CString {
+    CString::new(api::model_description::<Toy>().unwrap().guid).unwrap()
+}
+
+unsafe fn instance(cb: &fmi2CallbackFunctions, logging_on: bool) -> fmi2Component {
+    let c = api::instantiate::<Toy>(c"toy".as_ptr(), fmi2CoSimulation, guid().as_ptr(), ptr::null(), cb, 0, logging_on as c_int);
+    assert!(!c.is_null());
+    c
+}
+
+unsafe fn set_real(c: fmi2Component, vr: u32, v: f64) -> fmi2Status {
+    api::set_real::<Toy>(c, &vr, 1, &v)
+}
+
+unsafe fn get_real(c: fmi2Component, vr: u32) -> (fmi2Status, f64) {
+    let mut v = f64::NAN;
+    (api::get_real::<Toy>(c, &vr, 1, &mut v), v)
+}
+
+unsafe fn initialized(cb: &fmi2CallbackFunctions, logging_on: bool) -> fmi2Component {
+    let c = instance(cb, logging_on);
+    assert_eq!(api::setup_experiment::<Toy>(c, 0, 0.0, 0.0, 1, 1.0), fmi2OK);
+    assert_eq!(set_real(c, 0, 2.0), fmi2OK);
+    assert_eq!(api::enter_initialization_mode::<Toy>(c), fmi2OK);
+    assert_eq!(set_real(c, 2, 3.0), fmi2OK);
+    assert_eq!(api::exit_initialization_mode::<Toy>(c), fmi2OK);
+    c
+}
+
+#[test]
+fn a_wrong_guid_gets_no_instance_and_a_message() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    let c = unsafe { api::instantiate::<Toy>(c"toy".as_ptr(), fmi2CoSimulation, c"{nope}".as_ptr(), ptr::null(), &cb, 0, 0) };
+    assert!(c.is_null());
+    assert!(rec.contains(fmi2Error, "logStatusError", "GUID mismatch"), "{:?}", rec.messages);
+    let c = unsafe { api::instantiate::<Toy>(c"toy".as_ptr(), 0, guid().as_ptr(), ptr::null(), &cb, 0, 0) };
+    assert!(c.is_null(), "model exchange is refused");
+}
+
+#[test]
+fn outputs_follow_inputs_and_steps_count() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        let c = initialized(&cb, false);
+        assert_eq!(get_real(c, 3), (fmi2OK, 6.0));
+        assert_eq!(set_real(c, 2, -1.0), fmi2OK);
+        assert_eq!(get_real(c, 3), (fmi2OK, -2.0));
+        assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), fmi2Warning, "a model warning makes the call a warning");
+        assert!(rec.contains(fmi2Warning, "logStatusWarning", "negative input"));
+        let mut steps = 0;
+        assert_eq!(api::get_integer::<Toy>(c, &4, 1, &mut steps), fmi2OK);
+        assert_eq!(steps, 1);
+        let mut t = 0.0;
+        assert_eq!(api::get_real_status::<Toy>(c, fmi2LastSuccessfulTime, &mut t), fmi2OK);
+        assert_eq!(t, 0.1);
+        api::free_instance::<Toy>(c);
+    }
+    assert!(rec.messages.iter().all(|(name, ..)| name == "toy"));
+}
+
+#[test]
+fn calls_out_of_sequence_and_bad_references_are_errors() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        let c = instance(&cb, false);
+        assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "fmi2DoStep: illegal call sequence: not allowed in state Instantiated"));
+        assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), fmi2Error, "the Error state allows no step");
+        assert_eq!(api::reset::<Toy>(c), fmi2OK, "reset leaves the Error state");
+        assert_eq!(api::set_integer::<Toy>(c, &1, 1, &7), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "'mode': mode 7 is not 0 or 1"));
+        api::reset::<Toy>(c);
+        assert_eq!(set_real(c, 1, 1.0), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "value reference 1 is Integer 'mode', not a Real variable"));
+        api::reset::<Toy>(c);
+        assert_eq!(set_real(c, 99, 1.0), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "no variable has value reference 99"));
+        api::reset::<Toy>(c);
+        assert_eq!(api::get_boolean::<Toy>(c, ptr::null(), 0, ptr::null_mut()), fmi2Error, "no reads before initialization");
+        api::reset::<Toy>(c);
+        assert_eq!(api::set_boolean::<Toy>(c, ptr::null(), 0, ptr::null()), fmi2OK, "an empty set is fine");
+        assert_eq!(api::set_real::<Toy>(c, ptr::null(), 2, ptr::null()), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "an array of 2 elements is a null pointer"));
+        api::free_instance::<Toy>(c);
+        assert_eq!(api::do_step::<Toy>(ptr::null_mut(), 0.0, 0.1, 1), fmi2Error, "a null instance is refused");
+    }
+}
+
+#[test]
+fn a_panic_becomes_fatal_and_never_unwinds_into_the_caller() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        let c = initialized(&cb, false);
+        assert_eq!(set_real(c, 2, 13.0), fmi2OK);
+        assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), fmi2Fatal);
+        assert!(rec.contains(fmi2Fatal, "logStatusFatal", "fmi2DoStep: internal error: unlucky input"), "{:?}", rec.messages);
+        assert_eq!(get_real(c, 3).0, fmi2Fatal, "the instance is unusable");
+        assert_eq!(api::reset::<Toy>(c), fmi2Fatal);
+        api::free_instance::<Toy>(c);
+    }
+}
+
+#[test]
+fn logging_honours_categories_but_always_reports_errors() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        let c = initialized(&cb, false);
+        assert!(!rec.contains(fmi2OK, "logEvents", "toy initialized"), "events are off without loggingOn");
+        api::free_instance::<Toy>(c);
+        let c = instance(&cb, false);
+        let names = [c"logEvents".as_ptr()];
+        assert_eq!(api::set_debug_logging::<Toy>(c, 1, 1, names.as_ptr()), fmi2OK);
+        api::enter_initialization_mode::<Toy>(c);
+        api::exit_initialization_mode::<Toy>(c);
+        assert!(rec.contains(fmi2OK, "logEvents", "toy initialized"));
+        assert_eq!(api::set_debug_logging::<Toy>(c, 0, 0, ptr::null()), fmi2OK, "everything off");
+        assert_eq!(api::do_step::<Toy>(c, 0.5, 0.1, 1), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "communication point 0.5 is not the instance's time 0"));
+        api::free_instance::<Toy>(c);
+        let c = instance(&cb, false);
+        let bad = [c"logEverything".as_ptr()];
+        assert_eq!(api::set_debug_logging::<Toy>(c, 1, 1, bad.as_ptr()), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "unknown log category 'logEverything'"));
+        api::free_instance::<Toy>(c);
+    }
+}
+
+#[test]
+fn fmu_state_round_trips_through_bytes() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        let c = initialized(&cb, false);
+        api::do_step::<Toy>(c, 0.0, 0.1, 1);
+        let mut state: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(api::get_fmu_state::<Toy>(c, &mut state), fmi2OK);
+        let mut size = 0;
+        assert_eq!(api::serialized_fmu_state_size::<Toy>(c, state, &mut size), fmi2OK);
+        let mut bytes = vec![0 as c_char; size];
+        assert_eq!(api::serialize_fmu_state::<Toy>(c, state, bytes.as_mut_ptr(), size), fmi2OK);
+        api::do_step::<Toy>(c, 0.1, 0.1, 1);
+        set_real(c, 2, 5.0);
+        let mut restored: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(api::deserialize_fmu_state::<Toy>(c, bytes.as_ptr(), size, &mut restored), fmi2OK);
+        assert_eq!(api::set_fmu_state::<Toy>(c, restored), fmi2OK);
+        assert_eq!(get_real(c, 3), (fmi2OK, 6.0), "input and output as saved");
+        let mut t = 0.0;
+        api::get_real_status::<Toy>(c, fmi2LastSuccessfulTime, &mut t);
+        assert_eq!(t, 0.1, "time as saved");
+        assert_eq!(api::do_step::<Toy>(c, 0.1, 0.1, 1), fmi2OK);
+        bytes[3] ^= 1;
+        assert_eq!(api::deserialize_fmu_state::<Toy>(c, bytes.as_ptr(), size, &mut restored), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "does not belong to this FMU"));
+        api::free_fmu_state::<Toy>(c, &mut state);
+        api::free_fmu_state::<Toy>(c, &mut restored);
+        assert!(state.is_null() && restored.is_null());
+        api::free_instance::<Toy>(c);
+    }
+}
+
+#[test]
+fn the_description_comes_from_the_table() {
+    let xml = model_description_xml::<Toy>().unwrap();
+    assert!(xml.contains(r#"<ScalarVariable name="mode" valueReference="1" description="0 or 1" causality="parameter" variability="fixed" initial="exact">"#));
+    assert!(xml.contains(r#"<Integer min="0" max="1" start="0"/>"#));
+    assert!(xml.contains(r#"<ScalarVariable name="y" valueReference="3" description="gain * u" causality="output" variability="continuous" initial="calculated">"#));
+    assert!(xml.contains(r#"<Unknown index="4" dependencies="3"/>"#), "y depends on u");
+    assert!(xml.contains(r#"<Unknown index="5" dependencies=""/>"#), "steps on no input");
+    assert!(xml.contains(r#"<Unit name="m">"#) && xml.contains(r#"<Unit name="1">"#));
+    let guid = api::model_description::<Toy>().unwrap().guid;
+    assert!(xml.contains(&format!("guid=\"{guid}\"")));
+}
