@@ -68,11 +68,22 @@ pub(crate) struct Snapshot<M> {
     pub stop_time: Option<f64>,
     /// Outputs must be recalculated before they are read.
     pub dirty: bool,
+    /// (h, n) while every step so far had size h: the time is then start + n h, free of
+    /// the rounding a running sum collects.
+    pub uniform: Option<(f64, u64)>,
 }
 
 impl<M: Model> Snapshot<M> {
     fn fresh() -> Self {
-        Snapshot { model: M::default(), state: State::Instantiated, time: 0.0, start_time: 0.0, stop_time: None, dirty: true }
+        Snapshot {
+            model: M::default(),
+            state: State::Instantiated,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            dirty: true,
+            uniform: None,
+        }
     }
 }
 
@@ -334,7 +345,13 @@ impl<M: Model> Instance<M> {
         let result = self.now.model.do_step(t, h, &mut log);
         let status = self.flush(log);
         result?;
-        self.now.time = t + h;
+        let steps = match self.now.uniform {
+            Some((step, n)) if step == h => Some(n + 1),
+            None if t == self.now.start_time => Some(1),
+            _ => None,
+        };
+        self.now.uniform = steps.map(|n| (h, n));
+        self.now.time = steps.map_or(t + h, |n| self.now.start_time + n as f64 * h);
         self.now.dirty = true;
         Ok(status)
     }
