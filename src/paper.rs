@@ -10,7 +10,8 @@ use crate::sim::{Push, Scenario};
 pub const FOUR_GOALS_DEG: [f64; 4] = [0.0, 150.0, 220.0, 315.0];
 
 /// "One goal, four starts": the starts (x m, y m, theta deg).
-pub const FOUR_STARTS: [(f64, f64, f64); 4] = [(-2.0, -2.0, 0.0), (2.5, -1.5, 90.0), (3.0, 1.0, 180.0), (-3.0, 1.0, -90.0)];
+pub const FOUR_STARTS: [(f64, f64, f64); 4] =
+    [(-2.0, -2.0, 0.0), (2.5, -1.5, 90.0), (3.0, 1.0, 180.0), (-3.0, 1.0, -90.0)];
 
 /// The paper's STC gains on the real robot.
 pub const ROBOT_STC: Gains = Gains::Stc { k1: 0.57, k2: 0.05 };

@@ -61,7 +61,13 @@ impl Reference {
     /// no disturbance: the heading obeys the zero dynamics theta' = (M^-1 z_d')_omega
     /// (METHOD.md section 3). RK4 with `steps` steps over [t0, t0 + tau]; `visit` sees
     /// (t, theta, commands) at every step's start and at the end. Returns the final heading.
-    pub fn nominal(&self, vp: &VirtualPoint, theta0: f64, steps: usize, mut visit: impl FnMut(f64, f64, Command)) -> f64 {
+    pub fn nominal(
+        &self,
+        vp: &VirtualPoint,
+        theta0: f64,
+        steps: usize,
+        mut visit: impl FnMut(f64, f64, Command),
+    ) -> f64 {
         let h = self.tau / steps as f64;
         let command = |t: f64, theta: f64| vp.inverse(theta, self.at(t).1);
         let mut theta = theta0;

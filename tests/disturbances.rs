@@ -30,7 +30,11 @@ fn pic_rejects_constant_disturbances_exactly_while_turning() {
     }
     assert!(turning > 500, "the heading turns on the checked stretch ({turning} samples)");
     let last = hit.trajectory.last().unwrap();
-    assert!((last.command.v + d1).abs() < 1e-6 && (last.command.omega + d2).abs() < 1e-6, "settles at -d: {:?}", last.command);
+    assert!(
+        (last.command.v + d1).abs() < 1e-6 && (last.command.omega + d2).abs() < 1e-6,
+        "settles at -d: {:?}",
+        last.command
+    );
     assert!(last.e.norm() < 1e-6, "e -> 0: {:?}", last.e);
 }
 

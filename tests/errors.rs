@@ -3,7 +3,9 @@
 
 use posereg::error::{Error, Parameter};
 use posereg::plant::Disturbance;
-use posereg::{simulate, Config, ControllerKind, DirectionMode, Gains, Options, Pose, Regulator, Scenario, Target, TimeLaw};
+use posereg::{
+    simulate, Config, ControllerKind, DirectionMode, Gains, Options, Pose, Regulator, Scenario, Target, TimeLaw,
+};
 use std::f64::consts::PI;
 
 fn refused(s: &Scenario) -> Error {
@@ -82,7 +84,8 @@ fn start_on_the_goal() {
     assert!(matches!(e, Error::StartOnGoal { .. }), "{e}");
     assert!(e.to_string().contains("already on the goal"));
     // the controlled point l ahead is on the goal: only the forward pass is empty
-    let on_forward = Options { target: Target::VirtualPoint, direction_mode: DirectionMode::Forward, ..Options::default() };
+    let on_forward =
+        Options { target: Target::VirtualPoint, direction_mode: DirectionMode::Forward, ..Options::default() };
     let e = plan_error(Pose::new(-0.1, 0.0, 0.0), Pose::new(0.0, 0.0, 1.0), on_forward);
     assert!(matches!(e, Error::StartOnGoal { .. }), "{e}");
 }
@@ -114,7 +117,7 @@ fn no_admissible_candidate() {
 fn tau_too_short_names_the_shortest_feasible_tau() {
     let start = Pose::new(3.0, 2.0, PI);
     let goal = Pose::new(0.0, 0.0, 0.0);
-    let limited = Options { v_max: Some(0.1), omega_max: Some(3.14), ..Options::default() };
+    let limited = Options { v_max: Some(0.1), omega_max: Some(3.0), ..Options::default() };
     let Error::TauTooShort { minimum_tau, v_peak, .. } = plan_error(start, goal, limited) else { panic!() };
     assert!(v_peak > 0.1 && minimum_tau > 30.0, "{v_peak} {minimum_tau}");
     let config = Config { tau: minimum_tau * 1.01, planner: limited, ..Config::default() };

@@ -4,7 +4,9 @@
 use posereg::error::Parameter;
 use posereg::planner::Verdict;
 use posereg::sim::Outcome;
-use posereg::{simulate, ControllerKind, GainSet, DirectionMode, Error, Plan, Push, Regulator, Scenario, Target, TimeLaw, Vec2};
+use posereg::{
+    simulate, ControllerKind, DirectionMode, Error, GainSet, Plan, Push, Regulator, Scenario, Target, TimeLaw, Vec2,
+};
 use serde_json::{json, Value};
 use std::process::ExitCode;
 
@@ -157,7 +159,20 @@ fn plan_json(plan: &Plan) -> Value {
 fn write_csv(path: &str, outcome: &Outcome) -> Result<(), String> {
     let mut text = String::from("t,x,y,theta,z1,z2,x_ref,y_ref,e1,e2,v,omega\n");
     for r in &outcome.trajectory {
-        let row = [r.t, r.pose.x, r.pose.y, r.pose.theta, r.z.x, r.z.y, r.z_d.x, r.z_d.y, r.e.x, r.e.y, r.command.v, r.command.omega];
+        let row = [
+            r.t,
+            r.pose.x,
+            r.pose.y,
+            r.pose.theta,
+            r.z.x,
+            r.z.y,
+            r.z_d.x,
+            r.z_d.y,
+            r.e.x,
+            r.e.y,
+            r.command.v,
+            r.command.omega,
+        ];
         text += &row.map(|v| v.to_string()).join(",");
         text.push('\n');
     }
@@ -178,7 +193,9 @@ fn execute(args: &[String]) -> Result<Value, String> {
                 write_csv(path, &outcome)?;
             }
             let last = outcome.trajectory.last().expect("a run has samples");
-            Ok(json!({"summary": outcome.summary, "final_time": last.t, "final_pose": last.pose, "plan": plan_json(&outcome.plan)["chosen"]}))
+            Ok(
+                json!({"summary": outcome.summary, "final_time": last.t, "final_pose": last.pose, "plan": plan_json(&outcome.plan)["chosen"]}),
+            )
         }
         _ => Err(USAGE.into()),
     }

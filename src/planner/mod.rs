@@ -149,8 +149,16 @@ fn direction_at_goal(curve: &Curve, theta_f: f64) -> Direction {
 }
 
 /// Evaluates one candidate of a pass.
-fn assess(family: Family, phi: Option<f64>, pass: Direction, start: Vec2, theta_f: f64, options: &Options) -> Candidate {
-    let mut c = Candidate { family, phi, pass, verdict: Verdict::Admissible, curve: None, length: None, slope_error: None };
+fn assess(
+    family: Family,
+    phi: Option<f64>,
+    pass: Direction,
+    start: Vec2,
+    theta_f: f64,
+    options: &Options,
+) -> Candidate {
+    let mut c =
+        Candidate { family, phi, pass, verdict: Verdict::Admissible, curve: None, length: None, slope_error: None };
     let curve = match Curve::new(family, start, theta_f, phi.unwrap_or(0.0)) {
         Ok(curve) => curve,
         Err(s) => {
@@ -228,7 +236,8 @@ pub fn plan(start: Pose, goal: Pose, l: f64, tau: f64, t0: f64, options: &Option
     let chosen = candidates[selected];
     let curve = chosen.curve.expect("admissible candidates have a curve");
     let direction = chosen.pass;
-    let reference = Reference { curve, goal: point_goal(&goal, l, direction, options.target), t0, tau, law: options.time_law };
+    let reference =
+        Reference { curve, goal: point_goal(&goal, l, direction, options.target), t0, tau, law: options.time_law };
     check_limits(&reference, &VirtualPoint { l, direction }, start.theta, options)?;
     Ok(Plan {
         phi: chosen.phi.unwrap_or_else(|| curve.start_angle()),

@@ -88,7 +88,7 @@ def test_planning_failures_are_errors_not_nan(capsys):
 
 def test_non_finite_inputs_are_refused(capsys):
     reg = initialized()
-    fails(lambda: reg.set(x=float("nan")), capsys, "'x' = NaN: values must be finite")
+    fails(lambda: reg.set(x=float("nan")), capsys, "'x': NaN is not a finite number")
     reg.fmu.freeInstance()
 
 

@@ -96,7 +96,9 @@ fn venv() -> Result<PathBuf> {
     }
     let system = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
     run(Command::new(system).args(["-m", "venv", "--clear"]).arg(&dir))?;
-    run(Command::new(&python).args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r"]).arg(&requirements))?;
+    run(Command::new(&python)
+        .args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r"])
+        .arg(&requirements))?;
     fs::write(&stamp, wanted).map_err(|e| e.to_string())?;
     Ok(python)
 }

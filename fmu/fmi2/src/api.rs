@@ -8,6 +8,8 @@
 //! from `instantiate::<M>` with the same `M`, and arrays at least as long as it says.
 
 #![allow(non_upper_case_globals)]
+// The safety contract, the same for every function, is stated once above.
+#![allow(clippy::missing_safety_doc)]
 
 use crate::ffi::*;
 use crate::instance::{Category, Instance, Outcome, Snapshot, State};
@@ -32,7 +34,8 @@ unsafe fn call<M: Model>(c: fmi2Component, function: &str, f: impl FnOnce(&mut I
     }
     let instance = &mut *(c as *mut Instance<M>);
     if instance.now.state == State::Fatal {
-        instance.emit(Category::Fatal, &format!("{function}: the instance is unusable after an internal error; free it"));
+        instance
+            .emit(Category::Fatal, &format!("{function}: the instance is unusable after an internal error; free it"));
         return fmi2Fatal;
     }
     match catch_unwind(AssertUnwindSafe(|| f(&mut *instance))) {
@@ -139,7 +142,12 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     }
 }
 
-pub unsafe fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: usize, categories: *const fmi2String) -> fmi2Status {
+pub unsafe fn set_debug_logging<M: Model>(
+    c: fmi2Component,
+    on: fmi2Boolean,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
     call::<M>(c, "fmi2SetDebugLogging", |i| {
         let names = slice(categories, n)?
             .iter()
@@ -176,35 +184,75 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
     call::<M>(c, "fmi2Reset", |i| i.reset())
 }
 
-pub unsafe fn get_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Real) -> fmi2Status {
+pub unsafe fn get_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    v: *mut fmi2Real,
+) -> fmi2Status {
     call::<M>(c, "fmi2GetReal", |i| i.get_real(slice(vr, n)?, slice_mut(v, n)?))
 }
 
-pub unsafe fn get_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Integer) -> fmi2Status {
+pub unsafe fn get_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    v: *mut fmi2Integer,
+) -> fmi2Status {
     call::<M>(c, "fmi2GetInteger", |i| i.get_integer(slice(vr, n)?, slice_mut(v, n)?))
 }
 
-pub unsafe fn get_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, _v: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe fn get_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    _v: *mut fmi2Boolean,
+) -> fmi2Status {
     call::<M>(c, "fmi2GetBoolean", |i| i.no_variables_of("Boolean", slice(vr, n)?, true))
 }
 
-pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, _v: *mut fmi2String) -> fmi2Status {
+pub unsafe fn get_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    _v: *mut fmi2String,
+) -> fmi2Status {
     call::<M>(c, "fmi2GetString", |i| i.no_variables_of("String", slice(vr, n)?, true))
 }
 
-pub unsafe fn set_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Real) -> fmi2Status {
+pub unsafe fn set_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    v: *const fmi2Real,
+) -> fmi2Status {
     call::<M>(c, "fmi2SetReal", |i| i.set_real(slice(vr, n)?, slice(v, n)?))
 }
 
-pub unsafe fn set_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Integer) -> fmi2Status {
+pub unsafe fn set_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    v: *const fmi2Integer,
+) -> fmi2Status {
     call::<M>(c, "fmi2SetInteger", |i| i.set_integer(slice(vr, n)?, slice(v, n)?))
 }
 
-pub unsafe fn set_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, _v: *const fmi2Boolean) -> fmi2Status {
+pub unsafe fn set_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    _v: *const fmi2Boolean,
+) -> fmi2Status {
     call::<M>(c, "fmi2SetBoolean", |i| i.no_variables_of("Boolean", slice(vr, n)?, false))
 }
 
-pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, _v: *const fmi2String) -> fmi2Status {
+pub unsafe fn set_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    _v: *const fmi2String,
+) -> fmi2Status {
     call::<M>(c, "fmi2SetString", |i| i.no_variables_of("String", slice(vr, n)?, false))
 }
 
@@ -245,7 +293,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
     })
 }
 
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
     call::<M>(c, "fmi2SerializedFMUstateSize", |i| {
         let saved = (state as *const Snapshot<M>).as_ref().ok_or("the FMU state is null")?;
         *out(size)? = i.serialize_state(saved)?.len();
@@ -253,7 +305,12 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2F
     })
 }
 
-pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
     call::<M>(c, "fmi2SerializeFMUstate", |i| {
         let saved = (state as *const Snapshot<M>).as_ref().ok_or("the FMU state is null")?;
         let data = i.serialize_state(saved)?;
@@ -265,7 +322,12 @@ pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstat
     })
 }
 
-pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     call::<M>(c, "fmi2DeSerializeFMUstate", |i| {
         let snapshot = i.deserialize_state(slice(bytes as *const u8, size)?)?;
         store(out(state)?, snapshot);
@@ -290,16 +352,27 @@ pub unsafe fn do_step<M: Model>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_
 }
 
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, "fmi2CancelStep", |i| Err(format!("illegal call sequence: no asynchronous step is running (state {:?})", i.now.state)))
+    call::<M>(c, "fmi2CancelStep", |i| {
+        Err(format!("illegal call sequence: no asynchronous step is running (state {:?})", i.now.state))
+    })
 }
 
 /// Status queries: only the last successful time and the terminate flag are meaningful
 /// for a synchronous FMU; other kinds are discarded with a log message.
 /// `write` gets the instance's time and says whether it answered.
-pub unsafe fn get_status<M: Model>(c: fmi2Component, function: &str, kind: fmi2StatusKind, write: impl FnOnce(f64) -> bool) -> fmi2Status {
+pub unsafe fn get_status<M: Model>(
+    c: fmi2Component,
+    function: &str,
+    kind: fmi2StatusKind,
+    write: impl FnOnce(f64) -> bool,
+) -> fmi2Status {
     call::<M>(c, function, |i| {
         i.require(&[State::StepComplete, State::Terminated, State::Error])?;
-        Ok(if write(i.time()) { fmi2OK } else { i.discard(&format!("{function}: status kind {kind} is not available (no asynchronous steps)")) })
+        Ok(if write(i.time()) {
+            fmi2OK
+        } else {
+            i.discard(&format!("{function}: status kind {kind} is not available (no asynchronous steps)"))
+        })
     })
 }
 
@@ -313,7 +386,11 @@ pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, 
     })
 }
 
-pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe fn get_boolean_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     get_status::<M>(c, "fmi2GetBooleanStatus", kind, |_| match (kind, value.as_mut()) {
         (fmi2Terminated, Some(v)) => {
             *v = fmi2False; // the FMU never asks to end the simulation

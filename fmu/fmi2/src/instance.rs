@@ -106,6 +106,25 @@ fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= TIME_TOLERANCE * a.abs().max(b.abs()).max(1.0)
 }
 
+/// Finds a variable's getter in its access; `None` for another type.
+type Pick<M, T> = fn(&Access<M>) -> Option<fn(&M) -> T>;
+/// Sets a variable through its access; `None` for another type.
+type Apply<M, T> = fn(&Access<M>, &mut M, T) -> Option<Result<(), String>>;
+
+fn variable<M>(table: &[Variable<M>], vr: fmi2ValueReference) -> Result<&Variable<M>, String> {
+    table.get(vr as usize).ok_or_else(|| format!("no variable has value reference {vr}"))
+}
+
+/// Whether the variable may be set in this state.
+fn settable<M>(v: &Variable<M>, state: State) -> Result<(), String> {
+    match v.role {
+        Role::Input => Ok(()),
+        Role::Parameter if state != State::StepComplete => Ok(()),
+        Role::Parameter => Err(format!("parameter '{}' is fixed: set it before fmi2ExitInitializationMode", v.name)),
+        Role::Output { .. } => Err(format!("'{}' is an output: it cannot be set", v.name)),
+    }
+}
+
 impl<M: Model> Instance<M> {
     pub fn new(name: CString, callbacks: fmi2CallbackFunctions, logging_on: bool, guid: String) -> Self {
         let mut enabled = [true; 7];
@@ -138,7 +157,14 @@ impl<M: Model> Instance<M> {
         // SAFETY: the importer supplied the logger with this environment; "%s" with one
         // NUL-terminated string argument matches the variadic call it expects.
         unsafe {
-            logger(self.callbacks.componentEnvironment, self.name.as_ptr(), status, name.as_ptr(), c"%s".as_ptr(), text.as_ptr())
+            logger(
+                self.callbacks.componentEnvironment,
+                self.name.as_ptr(),
+                status,
+                name.as_ptr(),
+                c"%s".as_ptr(),
+                text.as_ptr(),
+            )
         };
     }
 
@@ -163,7 +189,13 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Outcome {
-        self.require(&[State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated, State::Error])?;
+        self.require(&[
+            State::Instantiated,
+            State::InitializationMode,
+            State::StepComplete,
+            State::Terminated,
+            State::Error,
+        ])?;
         if categories.is_empty() {
             self.enabled = [on; 7];
         }
@@ -183,7 +215,7 @@ impl<M: Model> Instance<M> {
             return Err(format!("start time {start} is not a finite number"));
         }
         if let Some(stop) = stop {
-            if !(stop >= start) {
+            if stop.is_nan() || stop < start {
                 return Err(format!("stop time {stop} is before the start time {start}"));
             }
         }
@@ -216,7 +248,13 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn reset(&mut self) -> Outcome {
-        self.require(&[State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated, State::Error])?;
+        self.require(&[
+            State::Instantiated,
+            State::InitializationMode,
+            State::StepComplete,
+            State::Terminated,
+            State::Error,
+        ])?;
         self.now = Snapshot::fresh();
         Ok(fmi2OK)
     }
@@ -239,10 +277,6 @@ impl<M: Model> Instance<M> {
         Ok(status)
     }
 
-    fn variable(&self, vr: fmi2ValueReference) -> Result<&Variable<M>, String> {
-        self.table.get(vr as usize).ok_or_else(|| format!("no variable has value reference {vr}"))
-    }
-
     fn mismatch(v: &Variable<M>, vr: fmi2ValueReference, wanted: &str) -> String {
         format!("value reference {vr} is {} '{}', not a {wanted} variable", v.type_name(), v.name)
     }
@@ -250,26 +284,69 @@ impl<M: Model> Instance<M> {
     const READABLE: [State; 4] = [State::InitializationMode, State::StepComplete, State::Terminated, State::Error];
     const WRITABLE: [State; 3] = [State::Instantiated, State::InitializationMode, State::StepComplete];
 
-    pub fn get_real(&mut self, vrs: &[fmi2ValueReference], values: &mut [f64]) -> Outcome {
+    /// Reads variables through the getter `pick` finds in their access (`None`: wrong type).
+    fn read<T>(&mut self, vrs: &[fmi2ValueReference], values: &mut [T], wanted: &str, pick: Pick<M, T>) -> Outcome {
         self.require(&Self::READABLE)?;
         let status = self.refresh()?;
-        for (vr, value) in vrs.iter().zip(values) {
-            let v = self.variable(*vr)?;
-            let Access::Real { get, .. } = v.access else { return Err(Self::mismatch(v, *vr, "Real")) };
+        for (&vr, value) in vrs.iter().zip(values) {
+            let v = variable(&self.table, vr)?;
+            let get = pick(&v.access).ok_or_else(|| Self::mismatch(v, vr, wanted))?;
             *value = get(&self.now.model);
         }
         Ok(status)
     }
 
-    pub fn get_integer(&mut self, vrs: &[fmi2ValueReference], values: &mut [i32]) -> Outcome {
-        self.require(&Self::READABLE)?;
-        let status = self.refresh()?;
-        for (vr, value) in vrs.iter().zip(values) {
-            let v = self.variable(*vr)?;
-            let Access::Integer { get, .. } = v.access else { return Err(Self::mismatch(v, *vr, "Integer")) };
-            *value = get(&self.now.model);
+    /// Writes variables through `apply`, which returns `None` for the wrong type.
+    fn write<T: Copy>(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        values: &[T],
+        wanted: &str,
+        apply: Apply<M, T>,
+    ) -> Outcome {
+        self.require(&Self::WRITABLE)?;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = variable(&self.table, vr)?;
+            settable(v, self.now.state)?;
+            apply(&v.access, &mut self.now.model, value)
+                .ok_or_else(|| Self::mismatch(v, vr, wanted))?
+                .map_err(|e| format!("'{}': {e}", v.name))?;
+            self.now.dirty = true;
         }
-        Ok(status)
+        Ok(fmi2OK)
+    }
+
+    pub fn get_real(&mut self, vrs: &[fmi2ValueReference], values: &mut [f64]) -> Outcome {
+        self.read(vrs, values, "Real", |a| match a {
+            Access::Real { get, .. } => Some(*get),
+            Access::Integer { .. } => None,
+        })
+    }
+
+    pub fn get_integer(&mut self, vrs: &[fmi2ValueReference], values: &mut [i32]) -> Outcome {
+        self.read(vrs, values, "Integer", |a| match a {
+            Access::Integer { get, .. } => Some(*get),
+            Access::Real { .. } => None,
+        })
+    }
+
+    /// Refuses non-finite values: no NaN may reach a model.
+    pub fn set_real(&mut self, vrs: &[fmi2ValueReference], values: &[f64]) -> Outcome {
+        self.write(vrs, values, "Real", |a, m, x| match a {
+            Access::Real { set: Some(set), .. } if x.is_finite() => {
+                set(m, x);
+                Some(Ok(()))
+            }
+            Access::Real { set: Some(_), .. } => Some(Err(format!("{x} is not a finite number"))),
+            _ => None,
+        })
+    }
+
+    pub fn set_integer(&mut self, vrs: &[fmi2ValueReference], values: &[i32]) -> Outcome {
+        self.write(vrs, values, "Integer", |a, m, x| match a {
+            Access::Integer { set: Some(set), .. } => Some(set(m, x)),
+            _ => None,
+        })
     }
 
     /// The model has neither Boolean nor String variables: any reference is an error.
@@ -277,55 +354,8 @@ impl<M: Model> Instance<M> {
         self.require(if readable { &Self::READABLE } else { &Self::WRITABLE })?;
         match vrs.first() {
             None => Ok(fmi2OK),
-            Some(&vr) => Err(Self::mismatch(self.variable(vr)?, vr, type_name)),
+            Some(&vr) => Err(Self::mismatch(variable(&self.table, vr)?, vr, type_name)),
         }
-    }
-
-    /// Whether the variable may be set now.
-    fn settable(&self, v: &Variable<M>) -> Result<(), String> {
-        match v.role {
-            Role::Input => Ok(()),
-            Role::Parameter if self.now.state != State::StepComplete => Ok(()),
-            Role::Parameter => Err(format!("parameter '{}' is fixed: set it before fmi2ExitInitializationMode", v.name)),
-            Role::Output { .. } => Err(format!("'{}' is an output: it cannot be set", v.name)),
-        }
-    }
-
-    pub fn set_real(&mut self, vrs: &[fmi2ValueReference], values: &[f64]) -> Outcome {
-        self.require(&Self::WRITABLE)?;
-        for (vr, &value) in vrs.iter().zip(values) {
-            let (name, set) = {
-                let v = self.variable(*vr)?;
-                self.settable(v)?;
-                match v.access {
-                    Access::Real { set: Some(set), .. } => (v.name, set),
-                    _ => return Err(Self::mismatch(v, *vr, "Real")),
-                }
-            };
-            if !value.is_finite() {
-                return Err(format!("'{name}' = {value}: values must be finite numbers"));
-            }
-            set(&mut self.now.model, value);
-            self.now.dirty = true;
-        }
-        Ok(fmi2OK)
-    }
-
-    pub fn set_integer(&mut self, vrs: &[fmi2ValueReference], values: &[i32]) -> Outcome {
-        self.require(&Self::WRITABLE)?;
-        for (vr, &value) in vrs.iter().zip(values) {
-            let (name, set) = {
-                let v = self.variable(*vr)?;
-                self.settable(v)?;
-                match v.access {
-                    Access::Integer { set: Some(set), .. } => (v.name, set),
-                    _ => return Err(Self::mismatch(v, *vr, "Integer")),
-                }
-            };
-            set(&mut self.now.model, value).map_err(|e| format!("'{name}': {e}"))?;
-            self.now.dirty = true;
-        }
-        Ok(fmi2OK)
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Outcome {
@@ -367,7 +397,13 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn require_any_but_fatal(&self) -> Result<(), String> {
-        self.require(&[State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated, State::Error])
+        self.require(&[
+            State::Instantiated,
+            State::InitializationMode,
+            State::StepComplete,
+            State::Terminated,
+            State::Error,
+        ])
     }
 
     // FMU state: a full copy of the snapshot; serialized with a header naming this FMU.

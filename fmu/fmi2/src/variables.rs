@@ -3,18 +3,26 @@
 //! get/set dispatch are all derived from this table.
 
 use crate::Model;
-use std::marker::PhantomData;
 use model_description::{
     has_display_unit, standard_log_categories, unit_definitions, Causality, CoSimulation, DefaultExperiment, Initial,
     IntegerType, ModelDescription, ModelStructure, ModelVariables, RealType, ScalarVariable, Unknown, Unknowns,
     Variability, VariableType,
 };
+use std::marker::PhantomData;
+
+/// Sets an Integer variable, or says why the value is refused.
+pub type IntegerSetter<M> = fn(&mut M, i32) -> Result<(), String>;
 
 /// How a variable is read and written.
 pub enum Access<M> {
-    Real { get: fn(&M) -> f64, set: Option<fn(&mut M, f64)>, unit: Option<&'static str>, display_unit: Option<&'static str> },
+    Real {
+        get: fn(&M) -> f64,
+        set: Option<fn(&mut M, f64)>,
+        unit: Option<&'static str>,
+        display_unit: Option<&'static str>,
+    },
     /// Integer setters may refuse a value (e.g. an enumeration code out of range).
-    Integer { get: fn(&M) -> i32, set: Option<fn(&mut M, i32) -> Result<(), String>>, min: Option<i32>, max: Option<i32> },
+    Integer { get: fn(&M) -> i32, set: Option<IntegerSetter<M>>, min: Option<i32>, max: Option<i32> },
 }
 
 /// The role of a variable.
@@ -25,7 +33,10 @@ pub enum Role {
     Input,
     /// Calculated; `feedthrough`: depends on the inputs at the same communication point;
     /// `discrete`: changes only at initialization or events.
-    Output { feedthrough: bool, discrete: bool },
+    Output {
+        feedthrough: bool,
+        discrete: bool,
+    },
 }
 
 pub struct Variable<M> {
@@ -51,7 +62,7 @@ impl<M> Declared<M> {
         self.with(Access::Real { get, set: Some(set), unit: unit_option(unit), display_unit: None })
     }
     /// An Integer parameter or input.
-    pub fn integer(self, get: fn(&M) -> i32, set: fn(&mut M, i32) -> Result<(), String>) -> Variable<M> {
+    pub fn integer(self, get: fn(&M) -> i32, set: IntegerSetter<M>) -> Variable<M> {
         self.with(Access::Integer { get, set: Some(set), min: None, max: None })
     }
     /// A Real output.
@@ -128,7 +139,9 @@ impl<M> Variable<M> {
         let (causality, variability, initial) = match self.role {
             Role::Parameter => (Causality::Parameter, Variability::Fixed, Some(Initial::Exact)),
             Role::Input => (Causality::Input, self.natural_variability(false), None),
-            Role::Output { discrete, .. } => (Causality::Output, self.natural_variability(discrete), Some(Initial::Calculated)),
+            Role::Output { discrete, .. } => {
+                (Causality::Output, self.natural_variability(discrete), Some(Initial::Calculated))
+            }
         };
         let kind = match self.access {
             Access::Real { get, unit, display_unit, .. } => VariableType::Real(RealType {

@@ -28,7 +28,16 @@ impl Model for Toy {
         vec![
             V::parameter("gain", "gain").real("1", |m| m.gain, |m, v| m.gain = v),
             V::parameter("mode", "0 or 1")
-                .integer(|m| m.mode, |m, v| if (0..=1).contains(&v) { Ok(m.mode = v) } else { Err(format!("mode {v} is not 0 or 1")) })
+                .integer(
+                    |m| m.mode,
+                    |m, v| {
+                        if !(0..=1).contains(&v) {
+                            return Err(format!("mode {v} is not 0 or 1"));
+                        }
+                        m.mode = v;
+                        Ok(())
+                    },
+                )
                 .range(0, 1),
             V::input("u", "input").real("m", |m| m.u, |m, v| m.u = v),
             V::output("y", "gain * u").real_output("m", |m| m.y).feedthrough(),
@@ -68,7 +77,14 @@ impl Recorder {
 /// Receives the layer's ("%s", message) calls. Declared without the C variadic tail
 /// (stable Rust cannot define one); on x86-64 System V the call through the variadic
 /// pointer type passes the same registers.
-unsafe extern "C" fn record(env: *mut c_void, name: fmi2String, status: c_int, category: fmi2String, format: fmi2String, message: fmi2String) {
+unsafe extern "C" fn record(
+    env: *mut c_void,
+    name: fmi2String,
+    status: c_int,
+    category: fmi2String,
+    format: fmi2String,
+    message: fmi2String,
+) {
     assert_eq!(CStr::from_ptr(format).to_str().unwrap(), "%s");
     let text = |p: fmi2String| CStr::from_ptr(p).to_string_lossy().into_owned();
     (*(env as *mut Recorder)).messages.push((text(name), status, text(category), text(message)));
@@ -91,7 +107,15 @@ fn guid() -> CString {
 }
 
 unsafe fn instance(cb: &fmi2CallbackFunctions, logging_on: bool) -> fmi2Component {
-    let c = api::instantiate::<Toy>(c"toy".as_ptr(), fmi2CoSimulation, guid().as_ptr(), ptr::null(), cb, 0, logging_on as c_int);
+    let c = api::instantiate::<Toy>(
+        c"toy".as_ptr(),
+        fmi2CoSimulation,
+        guid().as_ptr(),
+        ptr::null(),
+        cb,
+        0,
+        logging_on as c_int,
+    );
     assert!(!c.is_null());
     c
 }
@@ -119,7 +143,9 @@ unsafe fn initialized(cb: &fmi2CallbackFunctions, logging_on: bool) -> fmi2Compo
 fn a_wrong_guid_gets_no_instance_and_a_message() {
     let mut rec = Recorder::default();
     let cb = callbacks(&mut rec);
-    let c = unsafe { api::instantiate::<Toy>(c"toy".as_ptr(), fmi2CoSimulation, c"{nope}".as_ptr(), ptr::null(), &cb, 0, 0) };
+    let c = unsafe {
+        api::instantiate::<Toy>(c"toy".as_ptr(), fmi2CoSimulation, c"{nope}".as_ptr(), ptr::null(), &cb, 0, 0)
+    };
     assert!(c.is_null());
     assert!(rec.contains(fmi2Error, "logStatusError", "GUID mismatch"), "{:?}", rec.messages);
     let c = unsafe { api::instantiate::<Toy>(c"toy".as_ptr(), 0, guid().as_ptr(), ptr::null(), &cb, 0, 0) };
@@ -155,7 +181,11 @@ fn calls_out_of_sequence_and_bad_references_are_errors() {
     unsafe {
         let c = instance(&cb, false);
         assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), fmi2Error);
-        assert!(rec.contains(fmi2Error, "logStatusError", "fmi2DoStep: illegal call sequence: not allowed in state Instantiated"));
+        assert!(rec.contains(
+            fmi2Error,
+            "logStatusError",
+            "fmi2DoStep: illegal call sequence: not allowed in state Instantiated"
+        ));
         assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), fmi2Error, "the Error state allows no step");
         assert_eq!(api::reset::<Toy>(c), fmi2OK, "reset leaves the Error state");
         assert_eq!(api::set_integer::<Toy>(c, &1, 1, &7), fmi2Error);
@@ -167,7 +197,11 @@ fn calls_out_of_sequence_and_bad_references_are_errors() {
         assert_eq!(set_real(c, 99, 1.0), fmi2Error);
         assert!(rec.contains(fmi2Error, "logStatusError", "no variable has value reference 99"));
         api::reset::<Toy>(c);
-        assert_eq!(api::get_boolean::<Toy>(c, ptr::null(), 0, ptr::null_mut()), fmi2Error, "no reads before initialization");
+        assert_eq!(
+            api::get_boolean::<Toy>(c, ptr::null(), 0, ptr::null_mut()),
+            fmi2Error,
+            "no reads before initialization"
+        );
         api::reset::<Toy>(c);
         assert_eq!(api::set_boolean::<Toy>(c, ptr::null(), 0, ptr::null()), fmi2OK, "an empty set is fine");
         assert_eq!(api::set_real::<Toy>(c, ptr::null(), 2, ptr::null()), fmi2Error);
@@ -185,7 +219,11 @@ fn a_panic_becomes_fatal_and_never_unwinds_into_the_caller() {
         let c = initialized(&cb, false);
         assert_eq!(set_real(c, 2, 13.0), fmi2OK);
         assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), fmi2Fatal);
-        assert!(rec.contains(fmi2Fatal, "logStatusFatal", "fmi2DoStep: internal error: unlucky input"), "{:?}", rec.messages);
+        assert!(
+            rec.contains(fmi2Fatal, "logStatusFatal", "fmi2DoStep: internal error: unlucky input"),
+            "{:?}",
+            rec.messages
+        );
         assert_eq!(get_real(c, 3).0, fmi2Fatal, "the instance is unusable");
         assert_eq!(api::reset::<Toy>(c), fmi2Fatal);
         api::free_instance::<Toy>(c);

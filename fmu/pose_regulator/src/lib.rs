@@ -5,7 +5,7 @@
 
 use fmi2_export::{export_fmi2, Experiment, Log, Model, Phase, Variable};
 use posereg::geometry::wrap;
-use posereg::{Config, ControllerKind, GainSet, DirectionMode, Options, Parameter, Pose, Regulator, Target, TimeLaw};
+use posereg::{Config, ControllerKind, DirectionMode, GainSet, Options, Parameter, Pose, Regulator, Target, TimeLaw};
 use serde::{Deserialize, Serialize};
 
 /// The outputs, kept between reads.
@@ -118,13 +118,21 @@ impl PoseRegulator {
     /// Before a plan exists: no motion, the reference on the robot.
     fn placeholder(&self) -> Outputs {
         let (x, y) = (self.pose.x, self.pose.y);
-        Outputs { x_ref: x, y_ref: y, z1: x, z2: y, theta_error: wrap(self.pose.theta - self.goal.theta), ..Outputs::default() }
+        Outputs {
+            x_ref: x,
+            y_ref: y,
+            z1: x,
+            z2: y,
+            theta_error: wrap(self.pose.theta - self.goal.theta),
+            ..Outputs::default()
+        }
     }
 }
 
-/// An enumeration code setter's error as the layer wants it.
-fn code<T>(r: Result<T, posereg::Error>) -> Result<T, String> {
-    r.map_err(|e| e.to_string())
+/// Stores an enumeration decoded from its code, or the reason it is refused.
+fn set_code<T>(slot: &mut T, decoded: Result<T, posereg::Error>) -> Result<(), String> {
+    *slot = decoded.map_err(|e| e.to_string())?;
+    Ok(())
 }
 
 type V = Variable<PoseRegulator>;
@@ -139,25 +147,38 @@ impl Model for PoseRegulator {
         let gain = (Some(0.0), None);
         vec![
             V::parameter("controller", "Tracker: 1 PIC, 2 STC")
-                .integer(|m| m.controller.code(), |m, v| Ok(m.controller = code(ControllerKind::from_code(v))?))
+                .integer(|m| m.controller.code(), |m, v| set_code(&mut m.controller, ControllerKind::from_code(v)))
                 .range(1, 2),
-            V::parameter("kp", "PIC proportional gain").real("1/s", |m| m.gains.kp, |m, v| m.gains.kp = v).bounds(gain.0, gain.1),
-            V::parameter("ki", "PIC integral gain").real("1/s2", |m| m.gains.ki, |m, v| m.gains.ki = v).bounds(gain.0, gain.1),
-            V::parameter("k1", "STC gain k1 (m^1/2/s)").real("", |m| m.gains.k1, |m, v| m.gains.k1 = v).bounds(gain.0, gain.1),
-            V::parameter("k2", "STC gain k2 (m/s2)").real("", |m| m.gains.k2, |m, v| m.gains.k2 = v).bounds(gain.0, gain.1),
+            V::parameter("kp", "PIC proportional gain")
+                .real("1/s", |m| m.gains.kp, |m, v| m.gains.kp = v)
+                .bounds(gain.0, gain.1),
+            V::parameter("ki", "PIC integral gain")
+                .real("1/s2", |m| m.gains.ki, |m, v| m.gains.ki = v)
+                .bounds(gain.0, gain.1),
+            V::parameter("k1", "STC gain k1 (m^1/2/s)")
+                .real("", |m| m.gains.k1, |m, v| m.gains.k1 = v)
+                .bounds(gain.0, gain.1),
+            V::parameter("k2", "STC gain k2 (m/s2)")
+                .real("", |m| m.gains.k2, |m, v| m.gains.k2 = v)
+                .bounds(gain.0, gain.1),
             V::parameter("l", "Distance of the virtual point from the axle, > 0").real("m", |m| m.l, |m, v| m.l = v),
             V::parameter("tau", "Arrival time after the start time, > 0").real("s", |m| m.tau, |m, v| m.tau = v),
             V::parameter("x_goal", "Goal x").real("m", |m| m.goal.x, |m, v| m.goal.x = v),
             V::parameter("y_goal", "Goal y").real("m", |m| m.goal.y, |m, v| m.goal.y = v),
-            V::parameter("theta_goal", "Goal heading").real("rad", |m| m.goal.theta, |m, v| m.goal.theta = v).display_unit("deg"),
+            V::parameter("theta_goal", "Goal heading")
+                .real("rad", |m| m.goal.theta, |m, v| m.goal.theta = v)
+                .display_unit("deg"),
             V::parameter("direction_mode", "0 Algorithm 2 picks, 1 forward only, 2 backward only")
-                .integer(|m| m.direction_mode.code(), |m, v| Ok(m.direction_mode = code(DirectionMode::from_code(v))?))
+                .integer(
+                    |m| m.direction_mode.code(),
+                    |m, v| set_code(&mut m.direction_mode, DirectionMode::from_code(v)),
+                )
                 .range(0, 2),
             V::parameter("target", "0 virtual point on the goal (paper), 1 axle centre on the goal")
-                .integer(|m| m.target.code(), |m, v| Ok(m.target = code(Target::from_code(v))?))
+                .integer(|m| m.target.code(), |m, v| set_code(&mut m.target, Target::from_code(v)))
                 .range(0, 1),
             V::parameter("time_law", "0 quintic, 1 linear")
-                .integer(|m| m.time_law.code(), |m, v| Ok(m.time_law = code(TimeLaw::from_code(v))?))
+                .integer(|m| m.time_law.code(), |m, v| set_code(&mut m.time_law, TimeLaw::from_code(v)))
                 .range(0, 1),
             V::parameter("phi_step", "Step of the cubics' start-angle grid, (0, 90 deg]")
                 .real("rad", |m| m.phi_step, |m, v| m.phi_step = v)
@@ -176,7 +197,9 @@ impl Model for PoseRegulator {
                 .bounds(gain.0, gain.1),
             V::input("x", "Measured x of the axle centre").real("m", |m| m.pose.x, |m, v| m.pose.x = v),
             V::input("y", "Measured y of the axle centre").real("m", |m| m.pose.y, |m, v| m.pose.y = v),
-            V::input("theta", "Measured heading").real("rad", |m| m.pose.theta, |m, v| m.pose.theta = v).display_unit("deg"),
+            V::input("theta", "Measured heading")
+                .real("rad", |m| m.pose.theta, |m, v| m.pose.theta = v)
+                .display_unit("deg"),
             V::output("v", "Linear velocity command").real_output("m/s", |m| m.out.v).feedthrough(),
             V::output("omega", "Angular velocity command").real_output("rad/s", |m| m.out.omega).feedthrough(),
             V::output("x_ref", "Reference z_d, x").real_output("m", |m| m.out.x_ref),
@@ -195,7 +218,10 @@ impl Model for PoseRegulator {
             V::output("family", "Chosen path: 1 Q_y, 2 Q_x, 3 C_y, 4 C_x, 0 not planned yet")
                 .integer_output(|m| m.out.family)
                 .discrete(),
-            V::output("phi", "Start tangent angle of the chosen path").real_output("rad", |m| m.out.phi).display_unit("deg").discrete(),
+            V::output("phi", "Start tangent angle of the chosen path")
+                .real_output("rad", |m| m.out.phi)
+                .display_unit("deg")
+                .discrete(),
             V::output("path_length", "Length of the chosen path").real_output("m", |m| m.out.path_length).discrete(),
         ]
     }

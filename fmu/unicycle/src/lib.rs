@@ -50,7 +50,11 @@ impl Default for Unicycle {
 
 impl Unicycle {
     fn start_pose(&self) -> Result<Pose, posereg::Error> {
-        Ok(Pose::new(Parameter::X0.check(self.x0)?, Parameter::Y0.check(self.y0)?, Parameter::Theta0.check(self.theta0)?))
+        Ok(Pose::new(
+            Parameter::X0.check(self.x0)?,
+            Parameter::Y0.check(self.y0)?,
+            Parameter::Theta0.check(self.theta0)?,
+        ))
     }
 
     fn plant(&self) -> Result<posereg::Unicycle, posereg::Error> {
@@ -80,22 +84,42 @@ impl Model for Unicycle {
         vec![
             V::parameter("x0", "Initial x").real("m", |m| m.x0, |m, v| m.x0 = v),
             V::parameter("y0", "Initial y").real("m", |m| m.y0, |m, v| m.y0 = v),
-            V::parameter("theta0", "Initial heading").real("rad", |m| m.theta0, |m, v| m.theta0 = v).display_unit("deg"),
+            V::parameter("theta0", "Initial heading")
+                .real("rad", |m| m.theta0, |m, v| m.theta0 = v)
+                .display_unit("deg"),
             V::parameter("d1", "Constant disturbance on v").real("m/s", |m| m.d1, |m, v| m.d1 = v),
             V::parameter("d2", "Constant disturbance on omega").real("rad/s", |m| m.d2, |m, v| m.d2 = v),
-            V::parameter("d1_amp", "Amplitude of the sinusoid added to d1").real("m/s", |m| m.d1_amp, |m, v| m.d1_amp = v).bounds(lo, hi),
-            V::parameter("d1_freq", "Frequency of the sinusoid added to d1").real("Hz", |m| m.d1_freq, |m, v| m.d1_freq = v).bounds(lo, hi),
-            V::parameter("d2_amp", "Amplitude of the sinusoid added to d2").real("rad/s", |m| m.d2_amp, |m, v| m.d2_amp = v).bounds(lo, hi),
-            V::parameter("d2_freq", "Frequency of the sinusoid added to d2").real("Hz", |m| m.d2_freq, |m, v| m.d2_freq = v).bounds(lo, hi),
-            V::parameter("v_max", "Saturation of |v|, 0 = none").real("m/s", |m| m.v_max, |m, v| m.v_max = v).bounds(lo, hi),
-            V::parameter("omega_max", "Saturation of |omega|, 0 = none").real("rad/s", |m| m.omega_max, |m, v| m.omega_max = v).bounds(lo, hi),
+            V::parameter("d1_amp", "Amplitude of the sinusoid added to d1")
+                .real("m/s", |m| m.d1_amp, |m, v| m.d1_amp = v)
+                .bounds(lo, hi),
+            V::parameter("d1_freq", "Frequency of the sinusoid added to d1")
+                .real("Hz", |m| m.d1_freq, |m, v| m.d1_freq = v)
+                .bounds(lo, hi),
+            V::parameter("d2_amp", "Amplitude of the sinusoid added to d2")
+                .real("rad/s", |m| m.d2_amp, |m, v| m.d2_amp = v)
+                .bounds(lo, hi),
+            V::parameter("d2_freq", "Frequency of the sinusoid added to d2")
+                .real("Hz", |m| m.d2_freq, |m, v| m.d2_freq = v)
+                .bounds(lo, hi),
+            V::parameter("v_max", "Saturation of |v|, 0 = none")
+                .real("m/s", |m| m.v_max, |m, v| m.v_max = v)
+                .bounds(lo, hi),
+            V::parameter("omega_max", "Saturation of |omega|, 0 = none")
+                .real("rad/s", |m| m.omega_max, |m, v| m.omega_max = v)
+                .bounds(lo, hi),
             V::input("v", "Commanded linear velocity").real("m/s", |m| m.command.v, |m, v| m.command.v = v),
-            V::input("omega", "Commanded angular velocity").real("rad/s", |m| m.command.omega, |m, v| m.command.omega = v),
+            V::input("omega", "Commanded angular velocity").real(
+                "rad/s",
+                |m| m.command.omega,
+                |m, v| m.command.omega = v,
+            ),
             V::input("push_vx", "World-frame push velocity, x").real("m/s", |m| m.push.x, |m, v| m.push.x = v),
             V::input("push_vy", "World-frame push velocity, y").real("m/s", |m| m.push.y, |m, v| m.push.y = v),
             V::output("x", "Position x of the axle centre").real_output("m", |m| m.pose.x),
             V::output("y", "Position y of the axle centre").real_output("m", |m| m.pose.y),
-            V::output("theta", "Heading (continuous, not wrapped)").real_output("rad", |m| m.pose.theta).display_unit("deg"),
+            V::output("theta", "Heading (continuous, not wrapped)")
+                .real_output("rad", |m| m.pose.theta)
+                .display_unit("deg"),
         ]
     }
 
