@@ -53,3 +53,26 @@ fn stc_error_stays_bounded_under_time_varying_disturbances() {
         assert!(o.summary.end.position < 0.01 && o.summary.end.heading.to_degrees().abs() < 5.0, "{:?}", o.summary.end);
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+
+    /// Any constant disturbance within the paper's range is rejected exactly by PIC: once
+    /// arrived, the commands are -d and the error vanishes.
+    #[test]
+    fn pic_rejects_any_constant_disturbance(
+        d1 in -0.2..0.2f64, d2 in -0.2..0.2f64, goal in 0usize..4,
+    ) {
+        let mut s = with_disturbance(
+            paper::four_goals(paper::FOUR_GOALS_DEG[goal], Gains::PAPER_PIC),
+            Disturbance::constant(d1),
+            Disturbance::constant(d2),
+        );
+        s.duration = 50.0;
+        let o = simulate(&s).unwrap();
+        let last = o.trajectory.last().unwrap();
+        proptest::prop_assert!((last.command.v + d1).abs() < 1e-6 && (last.command.omega + d2).abs() < 1e-6, "{:?}", last.command);
+        proptest::prop_assert!(last.e.norm() < 1e-6, "{:?}", last.e);
+        proptest::prop_assert!(o.summary.end.position < 0.01 && o.summary.mse < 10e-4, "{:?}", o.summary);
+    }
+}

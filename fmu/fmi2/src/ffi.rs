@@ -26,6 +26,7 @@ pub const fmi2Warning: fmi2Status = 1;
 pub const fmi2Discard: fmi2Status = 2;
 pub const fmi2Error: fmi2Status = 3;
 pub const fmi2Fatal: fmi2Status = 4;
+pub const fmi2Pending: fmi2Status = 5;
 
 /// fmi2Type
 pub type fmi2Type = c_int;

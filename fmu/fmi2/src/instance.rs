@@ -146,7 +146,7 @@ impl<M: Model> Instance<M> {
             Category::Discard => fmi2Discard,
             Category::Error => fmi2Error,
             Category::Fatal => fmi2Fatal,
-            Category::Pending => 5,
+            Category::Pending => fmi2Pending,
         };
         let on = self.enabled[category as usize] || self.enabled[Category::All as usize] || status >= fmi2Error;
         if !on {
