@@ -34,6 +34,8 @@ pub enum Parameter {
     D2Freq,
     PushVx,
     PushVy,
+    PushStart,
+    PushDuration,
     StartTime,
     StepSize,
     Duration,
@@ -110,6 +112,8 @@ impl Parameter {
             D2Freq => "d2_freq",
             PushVx => "push_vx",
             PushVy => "push_vy",
+            PushStart => "push start",
+            PushDuration => "push duration",
             StartTime => "start_time",
             StepSize => "step_size",
             Duration => "duration",
@@ -120,13 +124,12 @@ impl Parameter {
         use Parameter::*;
         match self {
             L | Tau | StepSize | Duration => Rule::Positive,
-            Kp | Ki | K1 | K2 | VMax | OmegaMax | D1Amp | D1Freq | D2Amp | D2Freq => Rule::NonNegative,
+            Kp | Ki | K1 | K2 | VMax | OmegaMax | D1Amp | D1Freq | D2Amp | D2Freq | PushDuration => Rule::NonNegative,
             PhiStep => Rule::PhiStep,
             Lookahead => Rule::OpenUnit,
             LengthFactor => Rule::AtLeastOne,
-            XGoal | YGoal | ThetaGoal | X | Y | Theta | X0 | Y0 | Theta0 | D1 | D2 | PushVx | PushVy | StartTime => {
-                Rule::Finite
-            }
+            XGoal | YGoal | ThetaGoal | X | Y | Theta | X0 | Y0 | Theta0 | D1 | D2 | PushVx | PushVy | PushStart
+            | StartTime => Rule::Finite,
         }
     }
 

@@ -111,6 +111,8 @@ impl Scenario {
         Parameter::StartTime.check(self.t0)?;
         self.plant.validate()?;
         for push in &self.pushes {
+            Parameter::PushStart.check(push.start)?;
+            Parameter::PushDuration.check(push.duration)?;
             Parameter::PushVx.check(push.velocity.x)?;
             Parameter::PushVy.check(push.velocity.y)?;
         }

@@ -55,6 +55,9 @@ fn each_bad_parameter_is_named() {
     assert_invalid(with(&|s| s.plant.d2.amplitude = -0.1), Parameter::D2Amp, -0.1);
     assert_invalid(with(&|s| s.plant.d1.frequency = -1.0), Parameter::D1Freq, -1.0);
     assert_invalid(with(&|s| s.plant.v_max = Some(0.0)), Parameter::VMax, 0.0);
+    let push = |start, duration| posereg::Push { start, duration, velocity: posereg::Vec2::new(0.0, 0.3) };
+    assert_invalid(with(&|s| s.pushes.push(push(f64::NAN, 1.0))), Parameter::PushStart, f64::NAN);
+    assert_invalid(with(&|s| s.pushes.push(push(10.0, -1.0))), Parameter::PushDuration, -1.0);
     assert_invalid(with(&|s| s.step = 0.0), Parameter::StepSize, 0.0);
     assert_invalid(with(&|s| s.duration = -1.0), Parameter::Duration, -1.0);
     assert_invalid(with(&|s| s.t0 = f64::NAN), Parameter::StartTime, f64::NAN);

@@ -99,6 +99,10 @@ pub(crate) struct Instance<M: Model> {
     pub(crate) now: Snapshot<M>,
 }
 
+/// Every state but Fatal.
+const ALIVE: [State; 5] =
+    [State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated, State::Error];
+
 /// Relative tolerance on communication points.
 const TIME_TOLERANCE: f64 = 1e-9;
 
@@ -189,13 +193,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Outcome {
-        self.require(&[
-            State::Instantiated,
-            State::InitializationMode,
-            State::StepComplete,
-            State::Terminated,
-            State::Error,
-        ])?;
+        self.require(&ALIVE)?;
         if categories.is_empty() {
             self.enabled = [on; 7];
         }
@@ -248,13 +246,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn reset(&mut self) -> Outcome {
-        self.require(&[
-            State::Instantiated,
-            State::InitializationMode,
-            State::StepComplete,
-            State::Terminated,
-            State::Error,
-        ])?;
+        self.require(&ALIVE)?;
         self.now = Snapshot::fresh();
         Ok(fmi2OK)
     }
@@ -397,13 +389,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn require_any_but_fatal(&self) -> Result<(), String> {
-        self.require(&[
-            State::Instantiated,
-            State::InitializationMode,
-            State::StepComplete,
-            State::Terminated,
-            State::Error,
-        ])
+        self.require(&ALIVE)
     }
 
     // FMU state: a full copy of the snapshot; serialized with a header naming this FMU.
