@@ -29,6 +29,9 @@ fmi2GetStringStatus""".split()
 @ALL
 def test_fmpy_validate(name):
     assert validate_fmu(str(FMUS[name][0])) == []
+    fmpy = pathlib.Path(sys.executable).parent / "fmpy"
+    r = subprocess.run([str(fmpy), "validate", str(FMUS[name][0])], capture_output=True, text=True)
+    assert r.returncode == 0 and "No problems found" in r.stdout, r.stdout + r.stderr
 
 
 @ALL
