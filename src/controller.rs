@@ -42,7 +42,7 @@ impl Gains {
     }
 }
 
-/// Which tracker; with every gain at hand (as an FMU has them) `gains` picks its pair.
+/// Which tracker; `GainSet::select` picks its pair of gains.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum ControllerKind {
     Pic,

@@ -52,6 +52,8 @@ pub enum Rule {
     /// (0, 1)
     OpenUnit,
     AtLeastOne,
+    /// A speed limit: positive (the FMUs and the command line write "none" as 0).
+    Limit,
 }
 
 impl Rule {
@@ -64,6 +66,7 @@ impl Rule {
                 Rule::PhiStep => value > 0.0 && value <= std::f64::consts::FRAC_PI_2 * (1.0 + 1e-12),
                 Rule::OpenUnit => value > 0.0 && value < 1.0,
                 Rule::AtLeastOne => value >= 1.0,
+                Rule::Limit => value > 0.0,
             }
     }
 
@@ -75,6 +78,7 @@ impl Rule {
             Rule::PhiStep => "an angle in (0, pi/2] rad, i.e. (0, 90 deg]",
             Rule::OpenUnit => "a fraction strictly between 0 and 1",
             Rule::AtLeastOne => "a finite number, 1 or more",
+            Rule::Limit => "a finite number greater than 0 (or 0 for no limit in the FMUs and the command line)",
         }
     }
 }
@@ -124,7 +128,8 @@ impl Parameter {
         use Parameter::*;
         match self {
             L | Tau | StepSize | Duration => Rule::Positive,
-            Kp | Ki | K1 | K2 | VMax | OmegaMax | D1Amp | D1Freq | D2Amp | D2Freq | PushDuration => Rule::NonNegative,
+            Kp | Ki | K1 | K2 | D1Amp | D1Freq | D2Amp | D2Freq | PushDuration => Rule::NonNegative,
+            VMax | OmegaMax => Rule::Limit,
             PhiStep => Rule::PhiStep,
             Lookahead => Rule::OpenUnit,
             LengthFactor => Rule::AtLeastOne,
@@ -135,7 +140,15 @@ impl Parameter {
 
     /// A limit where 0 means "none" (the FMUs' and the command line's convention).
     pub fn limit(self, value: f64) -> Result<Option<f64>, Error> {
-        Ok(Some(self.check(value)?).filter(|&v| v > 0.0))
+        if value == 0.0 {
+            return Ok(None);
+        }
+        self.check(value).map(Some)
+    }
+
+    /// An optional limit: `None`, or a value that obeys the rule.
+    pub fn check_limit(self, limit: Option<f64>) -> Result<(), Error> {
+        limit.map_or(Ok(()), |value| self.check(value).map(|_| ()))
     }
 
     /// `Ok(value)` when the value obeys the parameter's rule.
@@ -221,5 +234,10 @@ mod tests {
         assert!(Parameter::Kp.check(f64::NAN).is_err());
         assert!(Parameter::XGoal.check(f64::INFINITY).is_err());
         assert_eq!(Parameter::PhiStep.check(std::f64::consts::FRAC_PI_2), Ok(std::f64::consts::FRAC_PI_2));
+        let e = Parameter::VMax.check_limit(Some(0.0)).unwrap_err();
+        assert!(e.to_string().contains("v_max = 0: it must be a finite number greater than 0"), "{e}");
+        assert_eq!(Parameter::VMax.limit(0.0), Ok(None));
+        assert_eq!(Parameter::OmegaMax.limit(2.0), Ok(Some(2.0)));
+        assert!(Parameter::OmegaMax.limit(-2.0).is_err());
     }
 }

@@ -56,13 +56,8 @@ impl Unicycle {
         Parameter::D2.check(self.d2.offset)?;
         Parameter::D2Amp.check(self.d2.amplitude)?;
         Parameter::D2Freq.check(self.d2.frequency)?;
-        for (p, limit) in [(Parameter::VMax, self.v_max), (Parameter::OmegaMax, self.omega_max)] {
-            if let Some(value) = limit {
-                if !(value > 0.0 && value.is_finite()) {
-                    return Err(Error::InvalidParameter { parameter: p, value });
-                }
-            }
-        }
+        Parameter::VMax.check_limit(self.v_max)?;
+        Parameter::OmegaMax.check_limit(self.omega_max)?;
         Ok(())
     }
 

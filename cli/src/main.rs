@@ -133,6 +133,13 @@ fn parse(args: &[String]) -> Result<(String, Settings), String> {
     Ok((command.clone(), s))
 }
 
+fn chosen_json(plan: &Plan) -> Value {
+    let chosen = plan.chosen();
+    json!({"index": plan.selected, "family": chosen.family.name(), "family_code": chosen.family.code(),
+           "phi": plan.phi, "direction": plan.direction, "path_length": plan.length,
+           "slope_error": chosen.slope_error, "goal_of_controlled_point": plan.reference.goal})
+}
+
 fn plan_json(plan: &Plan) -> Value {
     let candidates: Vec<Value> = plan
         .candidates
@@ -149,9 +156,7 @@ fn plan_json(plan: &Plan) -> Value {
         })
         .collect();
     json!({
-        "chosen": {"index": plan.selected, "family": plan.chosen().family.name(), "family_code": plan.chosen().family.code(),
-                   "phi": plan.phi, "direction": plan.direction, "path_length": plan.length,
-                   "slope_error": plan.chosen().slope_error, "goal_of_controlled_point": plan.reference.goal},
+        "chosen": chosen_json(plan),
         "candidates": candidates,
     })
 }
@@ -194,7 +199,7 @@ fn execute(args: &[String]) -> Result<Value, String> {
             }
             let last = outcome.trajectory.last().expect("a run has samples");
             Ok(
-                json!({"summary": outcome.summary, "final_time": last.t, "final_pose": last.pose, "plan": plan_json(&outcome.plan)["chosen"]}),
+                json!({"summary": outcome.summary, "final_time": last.t, "final_pose": last.pose, "plan": chosen_json(&outcome.plan)}),
             )
         }
         _ => Err(USAGE.into()),

@@ -68,13 +68,8 @@ impl Options {
         Parameter::PhiStep.check(self.phi_step)?;
         Parameter::Lookahead.check(self.lookahead)?;
         Parameter::LengthFactor.check(self.length_factor)?;
-        for (parameter, limit) in [(Parameter::VMax, self.v_max), (Parameter::OmegaMax, self.omega_max)] {
-            if let Some(value) = limit {
-                if !(value > 0.0 && value.is_finite()) {
-                    return Err(Error::InvalidParameter { parameter, value });
-                }
-            }
-        }
+        Parameter::VMax.check_limit(self.v_max)?;
+        Parameter::OmegaMax.check_limit(self.omega_max)?;
         Ok(())
     }
 }

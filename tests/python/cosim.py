@@ -91,6 +91,9 @@ class Run:
         return args
 
 
+# The paper's start and disturbances, as Unicycle parameters.
+PAPER_START = {"x0": 3.0, "y0": 2.0, "theta0": math.pi, "d1": 0.1, "d2": -0.1}
+
 POSE = ("x", "y", "theta")
 RECORDED = ("v", "omega", "z1", "z2", "x_ref", "y_ref", "e1", "e2")
 

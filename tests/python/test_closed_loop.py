@@ -5,10 +5,9 @@ import math
 
 import pytest
 
-from cosim import Push, Run, closed_loop, native, summary
+from cosim import PAPER_START, Push, Run, closed_loop, native, summary
 
 DEG = math.pi / 180
-PAPER_START = {"x0": 3.0, "y0": 2.0, "theta0": math.pi, "d1": 0.1, "d2": -0.1}
 
 
 def check_against_native(run, result):

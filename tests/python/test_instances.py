@@ -4,10 +4,9 @@ separate threads, each ends exactly where it ends alone."""
 import math
 import threading
 
-from cosim import Loop, Run, closed_loop
+from cosim import PAPER_START, Loop, Run, closed_loop
 
 DEG = math.pi / 180
-PAPER_START = {"x0": 3.0, "y0": 2.0, "theta0": math.pi, "d1": 0.1, "d2": -0.1}
 RUNS = [
     Run(regulator={"controller": 1, "theta_goal": 150 * DEG}, plant=PAPER_START),
     Run(regulator={"controller": 2, "theta_goal": 315 * DEG, "l": 0.15, "tau": 25.0},
