@@ -1,48 +1,80 @@
-//! The integer codes by which FMUs and the command-line tool select the enumerations.
+//! The integer codes by which FMUs and the command-line tool select and report the
+//! enumerations, each with its label: one declaration gives `code`, `from_code`,
+//! `label` and the "1 PIC, 2 STC" text of the variable descriptions.
 
 use crate::controller::ControllerKind;
-use crate::error::Error;
+use crate::geometry::Direction;
+use crate::planner::path::Family;
 use crate::planner::{DirectionMode, Target};
 use crate::reference::TimeLaw;
 
-macro_rules! codes {
-    ($ty:ident, $name:literal, $allowed:literal, { $($variant:ident = $code:literal),+ $(,)? }) => {
-        impl $ty {
-            /// The variant with this code, or `Error::InvalidOption`.
-            pub fn from_code(code: i32) -> Result<Self, Error> {
-                match code {
-                    $($code => Ok($ty::$variant),)+
-                    _ => Err(Error::InvalidOption { name: $name, value: code.into(), allowed: $allowed }),
-                }
-            }
-            pub fn code(self) -> i32 {
+/// An enumeration with an integer code and a label per variant.
+pub trait Enumeration: Copy + Sized + 'static {
+    /// (code, label) of every variant, in declaration order.
+    const CHOICES: &'static [(i32, &'static str)];
+    fn code(self) -> i32;
+    fn from_code(code: i32) -> Option<Self>;
+    fn label(self) -> &'static str;
+}
+
+/// "1 PIC, 2 STC": the choices as the variable descriptions list them.
+pub fn describe(choices: &[(i32, &str)]) -> String {
+    choices.iter().map(|(code, label)| format!("{code} {label}")).collect::<Vec<_>>().join(", ")
+}
+
+macro_rules! enumeration {
+    ($ty:ident { $($variant:ident = $code:literal $label:literal),+ $(,)? }) => {
+        impl Enumeration for $ty {
+            const CHOICES: &'static [(i32, &'static str)] = &[$(($code, $label)),+];
+            fn code(self) -> i32 {
                 match self {
                     $($ty::$variant => $code,)+
+                }
+            }
+            fn from_code(code: i32) -> Option<Self> {
+                match code {
+                    $($code => Some($ty::$variant),)+
+                    _ => None,
+                }
+            }
+            fn label(self) -> &'static str {
+                match self {
+                    $($ty::$variant => $label,)+
                 }
             }
         }
     };
 }
 
-codes!(ControllerKind, "controller", "1 (PIC) and 2 (STC)", { Pic = 1, Stc = 2 });
-codes!(DirectionMode, "direction_mode", "0 (Algorithm 2 picks), 1 (forward only) and 2 (backward only)",
-    { Auto = 0, Forward = 1, Backward = 2 });
-codes!(Target, "target", "0 (virtual point on the goal) and 1 (axle centre on the goal)", { VirtualPoint = 0, Axle = 1 });
-codes!(TimeLaw, "time_law", "0 (quintic) and 1 (linear)", { Quintic = 0, Linear = 1 });
+enumeration!(ControllerKind { Pic = 1 "PIC", Stc = 2 "STC" });
+enumeration!(DirectionMode { Auto = 0 "Algorithm 2 picks", Forward = 1 "forward only", Backward = 2 "backward only" });
+enumeration!(Target { VirtualPoint = 0 "virtual point on the goal (paper)", Axle = 1 "axle centre on the goal" });
+enumeration!(TimeLaw { Quintic = 0 "quintic", Linear = 1 "linear" });
+enumeration!(Family { Qy = 1 "Q_y", Qx = 2 "Q_x", Cy = 3 "C_y", Cx = 4 "C_x" });
+enumeration!(Direction { Forward = 1 "forward", Backward = -1 "backward" });
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn round_trips<E: Enumeration + PartialEq + std::fmt::Debug>() {
+        for &(code, label) in E::CHOICES {
+            let e = E::from_code(code).unwrap();
+            assert_eq!((e.code(), e.label()), (code, label));
+        }
+        let unused = E::CHOICES.iter().map(|c| c.0).max().unwrap() + 1;
+        assert_eq!(E::from_code(unused), None);
+    }
+
     #[test]
     fn codes_round_trip_and_refuse_others() {
-        for code in 0..=2 {
-            assert_eq!(DirectionMode::from_code(code).unwrap().code(), code);
-        }
-        assert_eq!(ControllerKind::from_code(2), Ok(ControllerKind::Stc));
-        let e = ControllerKind::from_code(3).unwrap_err();
-        assert_eq!(e.to_string(), "invalid option controller = 3: allowed are 1 (PIC) and 2 (STC)");
-        assert!(Target::from_code(-1).is_err());
-        assert!(TimeLaw::from_code(2).is_err());
+        round_trips::<ControllerKind>();
+        round_trips::<DirectionMode>();
+        round_trips::<Target>();
+        round_trips::<TimeLaw>();
+        round_trips::<Family>();
+        round_trips::<Direction>();
+        assert_eq!(describe(ControllerKind::CHOICES), "1 PIC, 2 STC");
+        assert_eq!(Direction::Backward.code(), -1);
     }
 }

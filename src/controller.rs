@@ -33,6 +33,13 @@ impl Gains {
     /// The paper's STC gains.
     pub const PAPER_STC: Gains = Gains::Stc { k1: GainSet::PAPER.k1, k2: GainSet::PAPER.k2 };
 
+    pub fn kind(self) -> ControllerKind {
+        match self {
+            Gains::Pic { .. } => ControllerKind::Pic,
+            Gains::Stc { .. } => ControllerKind::Stc,
+        }
+    }
+
     /// Every gain multiplied by `k` (the paper doubles them for its fast runs).
     pub fn scaled(self, k: f64) -> Gains {
         match self {
@@ -67,6 +74,14 @@ impl GainSet {
         match kind {
             ControllerKind::Pic => Gains::Pic { kp: self.kp, ki: self.ki },
             ControllerKind::Stc => Gains::Stc { k1: self.k1, k2: self.k2 },
+        }
+    }
+
+    /// This set with one tracker's pair replaced.
+    pub fn with(self, gains: Gains) -> GainSet {
+        match gains {
+            Gains::Pic { kp, ki } => GainSet { kp, ki, ..self },
+            Gains::Stc { k1, k2 } => GainSet { k1, k2, ..self },
         }
     }
 }

@@ -1,173 +1,23 @@
 //! The one error type of the crate: bad configuration and planning failures
 //! (METHOD.md section 10). Every message names the cause and what to change.
 
+use crate::codes::describe;
+use crate::parameters::{Kind, Parameter};
 use std::fmt;
-
-/// A parameter a user can set, named as in the FMUs and the command-line tool.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Parameter {
-    L,
-    Tau,
-    Kp,
-    Ki,
-    K1,
-    K2,
-    XGoal,
-    YGoal,
-    ThetaGoal,
-    X,
-    Y,
-    Theta,
-    X0,
-    Y0,
-    Theta0,
-    PhiStep,
-    Lookahead,
-    LengthFactor,
-    VMax,
-    OmegaMax,
-    D1,
-    D2,
-    D1Amp,
-    D1Freq,
-    D2Amp,
-    D2Freq,
-    PushVx,
-    PushVy,
-    PushStart,
-    PushDuration,
-    StartTime,
-    StepSize,
-    Duration,
-}
-
-/// The rule a parameter's value must obey.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Rule {
-    Finite,
-    Positive,
-    NonNegative,
-    /// (0, 90 deg]
-    PhiStep,
-    /// (0, 1)
-    OpenUnit,
-    AtLeastOne,
-    /// A speed limit: positive (the FMUs and the command line write "none" as 0).
-    Limit,
-}
-
-impl Rule {
-    pub fn admits(self, value: f64) -> bool {
-        value.is_finite()
-            && match self {
-                Rule::Finite => true,
-                Rule::Positive => value > 0.0,
-                Rule::NonNegative => value >= 0.0,
-                Rule::PhiStep => value > 0.0 && value <= std::f64::consts::FRAC_PI_2 * (1.0 + 1e-12),
-                Rule::OpenUnit => value > 0.0 && value < 1.0,
-                Rule::AtLeastOne => value >= 1.0,
-                Rule::Limit => value > 0.0,
-            }
-    }
-
-    fn describe(self) -> &'static str {
-        match self {
-            Rule::Finite => "a finite number",
-            Rule::Positive => "a finite number greater than 0",
-            Rule::NonNegative => "a finite number, 0 or more",
-            Rule::PhiStep => "an angle in (0, pi/2] rad, i.e. (0, 90 deg]",
-            Rule::OpenUnit => "a fraction strictly between 0 and 1",
-            Rule::AtLeastOne => "a finite number, 1 or more",
-            Rule::Limit => "a finite number greater than 0 (or 0 for no limit in the FMUs and the command line)",
-        }
-    }
-}
-
-impl Parameter {
-    /// The name users set it by.
-    pub fn name(self) -> &'static str {
-        use Parameter::*;
-        match self {
-            L => "l",
-            Tau => "tau",
-            Kp => "kp",
-            Ki => "ki",
-            K1 => "k1",
-            K2 => "k2",
-            XGoal => "x_goal",
-            YGoal => "y_goal",
-            ThetaGoal => "theta_goal",
-            X => "x",
-            Y => "y",
-            Theta => "theta",
-            X0 => "x0",
-            Y0 => "y0",
-            Theta0 => "theta0",
-            PhiStep => "phi_step",
-            Lookahead => "lookahead",
-            LengthFactor => "length_factor",
-            VMax => "v_max",
-            OmegaMax => "omega_max",
-            D1 => "d1",
-            D2 => "d2",
-            D1Amp => "d1_amp",
-            D1Freq => "d1_freq",
-            D2Amp => "d2_amp",
-            D2Freq => "d2_freq",
-            PushVx => "push_vx",
-            PushVy => "push_vy",
-            PushStart => "push start",
-            PushDuration => "push duration",
-            StartTime => "start_time",
-            StepSize => "step_size",
-            Duration => "duration",
-        }
-    }
-
-    pub fn rule(self) -> Rule {
-        use Parameter::*;
-        match self {
-            L | Tau | StepSize | Duration => Rule::Positive,
-            Kp | Ki | K1 | K2 | D1Amp | D1Freq | D2Amp | D2Freq | PushDuration => Rule::NonNegative,
-            VMax | OmegaMax => Rule::Limit,
-            PhiStep => Rule::PhiStep,
-            Lookahead => Rule::OpenUnit,
-            LengthFactor => Rule::AtLeastOne,
-            XGoal | YGoal | ThetaGoal | X | Y | Theta | X0 | Y0 | Theta0 | D1 | D2 | PushVx | PushVy | PushStart
-            | StartTime => Rule::Finite,
-        }
-    }
-
-    /// A limit where 0 means "none" (the FMUs' and the command line's convention).
-    pub fn limit(self, value: f64) -> Result<Option<f64>, Error> {
-        if value == 0.0 {
-            return Ok(None);
-        }
-        self.check(value).map(Some)
-    }
-
-    /// An optional limit: `None`, or a value that obeys the rule.
-    pub fn check_limit(self, limit: Option<f64>) -> Result<(), Error> {
-        limit.map_or(Ok(()), |value| self.check(value).map(|_| ()))
-    }
-
-    /// `Ok(value)` when the value obeys the parameter's rule.
-    pub fn check(self, value: f64) -> Result<f64, Error> {
-        if self.rule().admits(value) {
-            Ok(value)
-        } else {
-            Err(Error::InvalidParameter { parameter: self, value })
-        }
-    }
-}
 
 /// Why configuring or planning failed.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Error {
     /// A parameter breaks its rule.
     InvalidParameter { parameter: Parameter, value: f64 },
-    /// An integer option outside its range (an enumeration set by number).
-    InvalidOption { name: &'static str, value: i64, allowed: &'static str },
+    /// An enumeration code outside its choices.
+    InvalidOption { parameter: Parameter, value: i64 },
+    /// A number given to an enumeration, or a code to a Real parameter.
+    NotReal { parameter: Parameter },
+    /// Text that does not parse as the parameter's value.
+    NotANumber { parameter: Parameter, text: String },
+    /// The run's stop time is not after its start time.
+    EmptyRun { start_time: f64, stop_time: f64 },
     /// The controlled point already sits on its goal: there is no path to plan.
     StartOnGoal { distance: f64 },
     /// The start lies beside the goal, across its heading: every family is singular
@@ -187,10 +37,23 @@ impl fmt::Display for Error {
                 "invalid parameter {} = {}: it must be {}",
                 parameter.name(),
                 value,
-                parameter.rule().describe()
+                parameter.rule().map_or("one of its codes", |r| r.describe())
             ),
-            Error::InvalidOption { name, value, allowed } => {
-                write!(f, "invalid option {name} = {value}: allowed are {allowed}")
+            Error::InvalidOption { parameter, value } => {
+                let allowed = match parameter.kind() {
+                    Kind::Choice { choices } => describe(choices),
+                    Kind::Real { .. } => "numbers, not codes".into(),
+                };
+                write!(f, "invalid option {} = {value}: allowed are {allowed}", parameter.name())
+            }
+            Error::NotReal { parameter } => {
+                write!(f, "{} is an enumeration: set it by its code, not a real number", parameter.name())
+            }
+            Error::NotANumber { parameter, ref text } => {
+                write!(f, "{} = '{text}' is not a number", parameter.name())
+            }
+            Error::EmptyRun { start_time, stop_time } => {
+                write!(f, "the stop time {stop_time} s must be after the start time {start_time} s")
             }
             Error::StartOnGoal { distance } => write!(
                 f,
@@ -221,23 +84,3 @@ impl fmt::Display for Error {
 
 impl std::error::Error for Error {}
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn messages_name_the_parameter_and_its_rule() {
-        let e = Parameter::L.check(0.0).unwrap_err();
-        assert_eq!(e.to_string(), "invalid parameter l = 0: it must be a finite number greater than 0");
-        let e = Parameter::Lookahead.check(1.0).unwrap_err();
-        assert!(e.to_string().contains("lookahead = 1"), "{e}");
-        assert!(Parameter::Kp.check(f64::NAN).is_err());
-        assert!(Parameter::XGoal.check(f64::INFINITY).is_err());
-        assert_eq!(Parameter::PhiStep.check(std::f64::consts::FRAC_PI_2), Ok(std::f64::consts::FRAC_PI_2));
-        let e = Parameter::VMax.check_limit(Some(0.0)).unwrap_err();
-        assert!(e.to_string().contains("v_max = 0: it must be a finite number greater than 0"), "{e}");
-        assert_eq!(Parameter::VMax.limit(0.0), Ok(None));
-        assert_eq!(Parameter::OmegaMax.limit(2.0), Ok(Some(2.0)));
-        assert!(Parameter::OmegaMax.limit(-2.0).is_err());
-    }
-}

@@ -1,8 +1,11 @@
 //! The perturbed unicycle of METHOD.md section 2, with an optional world-frame push
 //! and saturation of the commands.
 
-use crate::error::{Error, Parameter};
+use crate::error::Error;
 use crate::geometry::{Pose, Vec2};
+use crate::ode::rk4;
+use crate::parameters::{validate, PLANT};
+use crate::planner::limit;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 
@@ -34,15 +37,15 @@ impl Disturbance {
     }
 }
 
-/// The plant's parameters. A limit of `None` means no saturation.
+/// The plant's parameters (those of `parameters::PLANT`). A limit of 0 means no saturation.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Unicycle {
     /// On the linear velocity (m/s).
     pub d1: Disturbance,
     /// On the angular velocity (rad/s).
     pub d2: Disturbance,
-    pub v_max: Option<f64>,
-    pub omega_max: Option<f64>,
+    pub v_max: f64,
+    pub omega_max: f64,
 }
 
 /// Longest substep of the integrator used under time-varying disturbances (s).
@@ -50,20 +53,12 @@ const MAX_SUBSTEP: f64 = 1e-3;
 
 impl Unicycle {
     pub fn validate(&self) -> Result<(), Error> {
-        Parameter::D1.check(self.d1.offset)?;
-        Parameter::D1Amp.check(self.d1.amplitude)?;
-        Parameter::D1Freq.check(self.d1.frequency)?;
-        Parameter::D2.check(self.d2.offset)?;
-        Parameter::D2Amp.check(self.d2.amplitude)?;
-        Parameter::D2Freq.check(self.d2.frequency)?;
-        Parameter::VMax.check_limit(self.v_max)?;
-        Parameter::OmegaMax.check_limit(self.omega_max)?;
-        Ok(())
+        validate(PLANT, self)
     }
 
     /// The commands as the wheels apply them (after saturation).
     pub fn saturate(&self, w: Command) -> Command {
-        let clamp = |x: f64, limit: Option<f64>| limit.map_or(x, |m| x.clamp(-m, m));
+        let clamp = |x: f64, max: f64| limit(max).map_or(x, |m| x.clamp(-m, m));
         Command { v: clamp(w.v, self.v_max), omega: clamp(w.omega, self.omega_max) }
     }
 
@@ -84,18 +79,7 @@ impl Unicycle {
             let (s, c) = p[2].sin_cos();
             [v * c + push.x, v * s + push.y, w.omega + self.d2.at(t)]
         };
-        let mut p = [pose.x, pose.y, pose.theta];
-        for i in 0..n {
-            let ti = t + i as f64 * dt;
-            let add = |p: [f64; 3], k: [f64; 3], f: f64| [p[0] + f * k[0], p[1] + f * k[1], p[2] + f * k[2]];
-            let k1 = rate(ti, p);
-            let k2 = rate(ti + dt / 2.0, add(p, k1, dt / 2.0));
-            let k3 = rate(ti + dt / 2.0, add(p, k2, dt / 2.0));
-            let k4 = rate(ti + dt, add(p, k3, dt));
-            for j in 0..3 {
-                p[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-            }
-        }
+        let p = (0..n).fold([pose.x, pose.y, pose.theta], |p, i| rk4(&rate, t + i as f64 * dt, p, dt));
         Pose::new(p[0], p[1], p[2])
     }
 }
@@ -114,6 +98,7 @@ pub fn arc(pose: Pose, v: f64, omega: f64, h: f64, push: Vec2) -> Pose {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::parameters::Parameter;
 
     #[test]
     fn arc_matches_fine_integration() {
@@ -148,7 +133,7 @@ mod tests {
 
     #[test]
     fn saturation_clamps_both_ways() {
-        let plant = Unicycle { v_max: Some(1.0), omega_max: Some(0.5), ..Default::default() };
+        let plant = Unicycle { v_max: 1.0, omega_max: 0.5, ..Default::default() };
         assert_eq!(plant.saturate(Command { v: -3.0, omega: 2.0 }), Command { v: -1.0, omega: 0.5 });
         assert_eq!(plant.saturate(Command { v: 0.2, omega: -0.1 }), Command { v: 0.2, omega: -0.1 });
     }
@@ -157,7 +142,7 @@ mod tests {
     fn rejects_bad_parameters() {
         let bad = Unicycle { d2: Disturbance { frequency: -1.0, ..Default::default() }, ..Default::default() };
         assert_eq!(bad.validate(), Err(Error::InvalidParameter { parameter: Parameter::D2Freq, value: -1.0 }));
-        let bad = Unicycle { v_max: Some(0.0), ..Default::default() };
-        assert!(matches!(bad.validate(), Err(Error::InvalidParameter { parameter: Parameter::VMax, .. })));
+        let bad = Unicycle { v_max: -1.0, ..Default::default() };
+        assert!(matches!(bad.validate(), Err(Error::InvalidParameter { parameter: Parameter::SaturationV, .. })));
     }
 }

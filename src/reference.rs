@@ -2,6 +2,7 @@
 //! (METHOD.md section 5).
 
 use crate::geometry::Vec2;
+use crate::ode::rk4;
 use crate::planner::path::Curve;
 use crate::plant::Command;
 use crate::virtual_point::VirtualPoint;
@@ -73,12 +74,8 @@ impl Reference {
         let mut theta = theta0;
         for k in 0..steps {
             let t = self.t0 + k as f64 * h;
-            let k1 = command(t, theta);
-            visit(t, theta, k1);
-            let k2 = command(t + h / 2.0, theta + h / 2.0 * k1.omega).omega;
-            let k3 = command(t + h / 2.0, theta + h / 2.0 * k2).omega;
-            let k4 = command(t + h, theta + h * k3).omega;
-            theta += h / 6.0 * (k1.omega + 2.0 * k2 + 2.0 * k3 + k4);
+            visit(t, theta, command(t, theta));
+            theta = rk4(|t, [theta]| [command(t, theta).omega], t, [theta], h)[0];
         }
         let end = self.t0 + self.tau;
         visit(end, theta, command(end, theta));

@@ -1,44 +1,59 @@
 //! The pose regulator: a plan made once, then a tracker driving the controlled point
 //! along it. The FMU and the native simulator both run exactly this.
 
-use crate::controller::{Controller, Gains, Sample};
-use crate::error::{Error, Parameter};
-use crate::geometry::{Direction, Pose, Vec2};
-use crate::planner::path::Family;
-use crate::planner::{self, Options, Plan, Target};
+use crate::controller::{Controller, ControllerKind, GainSet, Gains, Sample};
+use crate::error::Error;
+use crate::geometry::{Pose, Vec2};
+use crate::parameters::{validate, REGULATOR};
+use crate::planner::{Assessed, Options, Plan, Target};
 use crate::plant::Command;
 use crate::reference::Reference;
 use crate::virtual_point::VirtualPoint;
 use serde::{Deserialize, Serialize};
 
-/// Everything the regulator is configured with; `Default` gives the paper's values.
+/// Everything PoseRegulator is configured with (the parameters of
+/// `parameters::REGULATOR`); `Default` gives the paper's values and the goal (0, 0, 0).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Config {
+    pub controller: ControllerKind,
+    /// All four gains; the chosen controller uses its pair.
+    pub gains: GainSet,
     /// l: distance of the controlled point from the axle (m).
     pub l: f64,
     /// tau: arrival time, counted from the start time (s).
     pub tau: f64,
-    pub gains: Gains,
+    pub goal: Pose,
     pub planner: Options,
 }
 
 impl Default for Config {
     fn default() -> Self {
-        Config { l: 0.1, tau: 30.0, gains: Gains::PAPER_PIC, planner: Options::default() }
+        Config {
+            controller: ControllerKind::Pic,
+            gains: GainSet::PAPER,
+            l: 0.1,
+            tau: 30.0,
+            goal: Pose::default(),
+            planner: Options::default(),
+        }
     }
 }
 
 impl Config {
-    /// Checks the gains; the planner checks the rest.
-    pub fn validate_gains(&self) -> Result<(), Error> {
-        let checks = match self.gains {
-            Gains::Pic { kp, ki } => [(Parameter::Kp, kp), (Parameter::Ki, ki)],
-            Gains::Stc { k1, k2 } => [(Parameter::K1, k1), (Parameter::K2, k2)],
-        };
-        for (p, v) in checks {
-            p.check(v)?;
-        }
-        Ok(())
+    /// The chosen controller's gains.
+    pub fn tracker_gains(&self) -> Gains {
+        self.gains.select(self.controller)
+    }
+
+    /// Chooses the controller of `gains` and sets its pair.
+    pub fn set_gains(&mut self, gains: Gains) {
+        self.controller = gains.kind();
+        self.gains = self.gains.with(gains);
+    }
+
+    /// Checks every parameter against its rule.
+    pub fn validate(&self) -> Result<(), Error> {
+        validate(REGULATOR, self)
     }
 }
 
@@ -56,29 +71,23 @@ pub struct Tracking {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Regulator {
     reference: Reference,
+    /// The chosen candidate.
+    path: Assessed,
     point: VirtualPoint,
     controller: Controller,
     target: Target,
-    family: Family,
-    phi: f64,
-    length: f64,
 }
 
 impl Regulator {
-    /// Plans from `start` at time `t0` and returns the regulator with the plan.
-    pub fn new(config: &Config, start: Pose, goal: Pose, t0: f64) -> Result<(Regulator, Plan), Error> {
-        config.validate_gains()?;
-        let plan = planner::plan(start, goal, config.l, config.tau, t0, &config.planner)?;
-        let regulator = Regulator {
+    /// The tracker for `plan`, which `planner::plan` made with the same `config`.
+    pub fn new(config: &Config, plan: &Plan) -> Regulator {
+        Regulator {
             reference: plan.reference,
-            point: VirtualPoint { l: config.l, direction: plan.direction },
-            controller: Controller::new(config.gains),
+            path: plan.chosen,
+            point: VirtualPoint { l: config.l, direction: plan.chosen.spec.pass },
+            controller: Controller::new(config.tracker_gains()),
             target: config.planner.target,
-            family: plan.chosen().family,
-            phi: plan.phi,
-            length: plan.length,
-        };
-        Ok((regulator, plan))
+        }
     }
 
     pub fn track(&self, t: f64, pose: &Pose) -> Tracking {
@@ -97,17 +106,9 @@ impl Regulator {
         self.controller.advance(&self.point, &tracking.sample, h);
     }
 
-    pub fn direction(&self) -> Direction {
-        self.point.direction
-    }
-    pub fn family(&self) -> Family {
-        self.family
-    }
-    pub fn phi(&self) -> f64 {
-        self.phi
-    }
-    pub fn path_length(&self) -> f64 {
-        self.length
+    /// The chosen path.
+    pub fn path(&self) -> &Assessed {
+        &self.path
     }
     pub fn reference(&self) -> &Reference {
         &self.reference

@@ -2,11 +2,12 @@
 //! the plant integrated over each step with the commands held, in the same order an
 //! FMI master runs the two FMUs (plant pose -> regulator -> commands -> both step).
 
-use crate::error::{Error, Parameter};
-use crate::geometry::{wrap, Direction, Pose, Vec2};
-use crate::planner::path::Family;
-use crate::planner::Plan;
-use crate::plant::{Command, Disturbance, Unicycle};
+use crate::error::Error;
+use crate::geometry::{wrap, Pose, Vec2};
+use crate::paper;
+use crate::parameters::{validate, PUSH, RUN};
+use crate::planner::{plan, Assessed, Plan};
+use crate::plant::{Command, Unicycle};
 use crate::regulator::{Config, Regulator};
 use serde::{Deserialize, Serialize};
 
@@ -30,16 +31,16 @@ impl Push {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Scenario {
     pub start: Pose,
-    pub goal: Pose,
+    /// The regulator's parameters, the goal among them.
     pub config: Config,
     pub plant: Unicycle,
     pub pushes: Vec<Push>,
-    /// Start time t0 (s).
-    pub t0: f64,
-    /// Length of the run (s); it ends at t0 + n step with n = round(duration / step).
-    pub duration: f64,
+    /// t0 (s): the plan is made and tau counted from here.
+    pub start_time: f64,
+    /// The run ends at t0 + n step_size with n = round((stop_time - t0) / step_size).
+    pub stop_time: f64,
     /// Control and communication step (s).
-    pub step: f64,
+    pub step_size: f64,
 }
 
 impl Default for Scenario {
@@ -47,14 +48,13 @@ impl Default for Scenario {
     /// d = (0.1 m/s, -0.1 rad/s), 32 s at 10 ms.
     fn default() -> Self {
         Scenario {
-            start: Pose::new(3.0, 2.0, std::f64::consts::PI),
-            goal: Pose::new(0.0, 0.0, 0.0),
+            start: paper::START,
             config: Config::default(),
-            plant: Unicycle { d1: Disturbance::constant(0.1), d2: Disturbance::constant(-0.1), ..Default::default() },
+            plant: paper::PLANT,
             pushes: Vec::new(),
-            t0: 0.0,
-            duration: 32.0,
-            step: 0.01,
+            start_time: 0.0,
+            stop_time: 32.0,
+            step_size: 0.01,
         }
     }
 }
@@ -91,10 +91,8 @@ pub struct Summary {
     pub mse: f64,
     /// Largest |e| over the run (m).
     pub max_error: f64,
-    pub family: Family,
-    pub phi: f64,
-    pub direction: Direction,
-    pub path_length: f64,
+    /// The chosen path.
+    pub path: Assessed,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -105,34 +103,35 @@ pub struct Outcome {
 }
 
 impl Scenario {
+    /// Checks the run and the plant; the number of steps.
     fn validate(&self) -> Result<usize, Error> {
-        Parameter::StepSize.check(self.step)?;
-        Parameter::Duration.check(self.duration)?;
-        Parameter::StartTime.check(self.t0)?;
+        validate(RUN, self)?;
         self.plant.validate()?;
         for push in &self.pushes {
-            Parameter::PushStart.check(push.start)?;
-            Parameter::PushDuration.check(push.duration)?;
-            Parameter::PushVx.check(push.velocity.x)?;
-            Parameter::PushVy.check(push.velocity.y)?;
+            validate(PUSH, push)?;
         }
-        Ok(((self.duration / self.step).round() as usize).max(1))
+        let steps = ((self.stop_time - self.start_time) / self.step_size).round();
+        if steps < 1.0 {
+            return Err(Error::EmptyRun { start_time: self.start_time, stop_time: self.stop_time });
+        }
+        Ok(steps as usize)
     }
 
     fn push_at(&self, t: f64) -> Vec2 {
-        self.pushes.iter().filter(|p| p.active(t, self.step)).fold(Vec2::ZERO, |sum, p| sum + p.velocity)
+        self.pushes.iter().filter(|p| p.active(t, self.step_size)).fold(Vec2::ZERO, |sum, p| sum + p.velocity)
     }
 }
 
 /// Runs the scenario: plans at t0 from the start pose, then closes the loop.
 pub fn simulate(scenario: &Scenario) -> Result<Outcome, Error> {
     let steps = scenario.validate()?;
-    let (mut regulator, plan) = Regulator::new(&scenario.config, scenario.start, scenario.goal, scenario.t0)?;
-    let h = scenario.step;
+    let plan = plan(scenario.start, &scenario.config, scenario.start_time)?;
+    let mut regulator = Regulator::new(&scenario.config, &plan);
+    let h = scenario.step_size;
     let mut pose = scenario.start;
     let mut trajectory = Vec::with_capacity(steps + 1);
     for k in 0..=steps {
-        let t = scenario.t0 + k as f64 * h;
+        let t = scenario.start_time + k as f64 * h;
         let tracking = regulator.track(t, &pose);
         let command = regulator.command(&tracking);
         let e = tracking.sample.e;
@@ -147,27 +146,24 @@ pub fn simulate(scenario: &Scenario) -> Result<Outcome, Error> {
 }
 
 fn summarize(scenario: &Scenario, regulator: &Regulator, trajectory: &[Record]) -> Summary {
-    let goal = scenario.goal;
+    let goal = scenario.config.goal;
     let errors = |r: &Record| PoseErrors {
         position: (regulator.regulated_point(&r.pose) - goal.position()).norm(),
         axle: (r.pose.position() - goal.position()).norm(),
         heading: wrap(r.pose.theta - goal.theta),
     };
-    let arrival = scenario.t0 + scenario.config.tau;
+    let arrival = scenario.start_time + scenario.config.tau;
     let at_tau = trajectory
         .iter()
         .min_by(|a, b| (a.t - arrival).abs().total_cmp(&(b.t - arrival).abs()))
         .expect("a run has samples");
     let during: Vec<f64> =
-        trajectory.iter().filter(|r| r.t <= arrival + scenario.step / 2.0).map(|r| r.e.norm_squared()).collect();
+        trajectory.iter().filter(|r| r.t <= arrival + scenario.step_size / 2.0).map(|r| r.e.norm_squared()).collect();
     Summary {
         end: errors(trajectory.last().expect("a run has samples")),
         at_tau: errors(at_tau),
         mse: during.iter().sum::<f64>() / during.len() as f64,
         max_error: trajectory.iter().map(|r| r.e.norm()).fold(0.0, f64::max),
-        family: regulator.family(),
-        phi: regulator.phi(),
-        direction: regulator.direction(),
-        path_length: regulator.path_length(),
+        path: *regulator.path(),
     }
 }

@@ -1,7 +1,7 @@
 //! Every bad parameter and every planning failure (METHOD.md section 10) comes back as
 //! its own error, with a message that names the cause.
 
-use posereg::error::{Error, Parameter};
+use posereg::{Error, Parameter};
 use posereg::plant::Disturbance;
 use posereg::{
     simulate, Config, ControllerKind, DirectionMode, Gains, Options, Pose, Regulator, Scenario, Target, TimeLaw,

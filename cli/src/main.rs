@@ -1,7 +1,7 @@
 //! `posereg plan|simulate [name=value ...] [--csv FILE]`: the core's planner and native
 //! closed loop, taking the parameter names of PoseRegulator.fmu and Unicycle.fmu.
 
-use posereg::error::Parameter;
+use posereg::Parameter;
 use posereg::planner::Verdict;
 use posereg::sim::Outcome;
 use posereg::{

@@ -4,9 +4,12 @@
 
 pub mod path;
 
-use crate::error::{Error, Parameter};
+use crate::error::Error;
+use crate::parameters::Parameter;
 use crate::geometry::{line_angle, u, Direction, Pose, Vec2};
+use crate::parameters::{validate, MEASURED_POSE};
 use crate::reference::{Reference, TimeLaw};
+use crate::regulator::Config;
 use crate::virtual_point::VirtualPoint;
 use path::{Curve, Family, Singularity};
 use serde::{Deserialize, Serialize};
@@ -43,9 +46,9 @@ pub struct Options {
     pub lookahead: f64,
     /// Longest admissible path over the straight distance.
     pub length_factor: f64,
-    /// Robot limits the plan must respect (m/s, rad/s); `None`: no check.
-    pub v_max: Option<f64>,
-    pub omega_max: Option<f64>,
+    /// Robot limits the plan must respect (m/s, rad/s); 0: no limit.
+    pub v_max: f64,
+    pub omega_max: f64,
 }
 
 impl Default for Options {
@@ -57,27 +60,20 @@ impl Default for Options {
             phi_step: 10f64.to_radians(),
             lookahead: 0.1,
             length_factor: 2.0,
-            v_max: None,
-            omega_max: None,
+            v_max: 0.0,
+            omega_max: 0.0,
         }
     }
 }
 
-impl Options {
-    pub fn validate(&self) -> Result<(), Error> {
-        Parameter::PhiStep.check(self.phi_step)?;
-        Parameter::Lookahead.check(self.lookahead)?;
-        Parameter::LengthFactor.check(self.length_factor)?;
-        Parameter::VMax.check_limit(self.v_max)?;
-        Parameter::OmegaMax.check_limit(self.omega_max)?;
-        Ok(())
-    }
+/// A limit where 0 means none.
+pub fn limit(value: f64) -> Option<f64> {
+    (value > 0.0).then_some(value)
 }
 
-/// What became of a candidate.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// What Algorithms 1 and 2 made of a computable candidate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Verdict {
-    Singular(Singularity),
     /// Algorithm 2 gives the other direction than this pass's.
     WrongDirection,
     /// Longer than length_factor times the straight distance.
@@ -85,40 +81,65 @@ pub enum Verdict {
     Admissible,
 }
 
-/// One candidate as the planner saw it.
+/// Which candidate: its family, the cubic's start angle and the pass it was planned in.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Candidate {
+pub struct Spec {
     pub family: Family,
     /// The cubic's start angle (rad); `None` for parabolas.
     pub phi: Option<f64>,
-    /// The pass (motion direction s) it was planned in.
+    /// The pass (motion direction s).
     pub pass: Direction,
-    pub verdict: Verdict,
-    /// `None` when singular.
-    pub curve: Option<Curve>,
-    pub length: Option<f64>,
-    /// Algorithm 1's cost E (rad).
-    pub slope_error: Option<f64>,
 }
 
-/// The planner's result: every candidate, and the chosen one as a reference.
+/// A candidate that could be computed, with what the planner measured of it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Assessed {
+    pub spec: Spec,
+    pub curve: Curve,
+    pub length: f64,
+    /// Algorithm 1's cost E (rad).
+    pub slope_error: f64,
+    pub verdict: Verdict,
+}
+
+impl Assessed {
+    /// The start tangent angle: the cubic's phi, or for a parabola the angle of its start
+    /// tangent line, in [0, pi] (rad).
+    pub fn start_angle(&self) -> f64 {
+        self.spec.phi.unwrap_or_else(|| self.curve.start_angle())
+    }
+}
+
+/// One candidate as the planner saw it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Candidate {
+    /// Its computation is singular: never evaluated.
+    Singular { spec: Spec, why: Singularity },
+    Assessed(Assessed),
+}
+
+impl Candidate {
+    pub fn spec(&self) -> &Spec {
+        match self {
+            Candidate::Singular { spec, .. } | Candidate::Assessed(Assessed { spec, .. }) => spec,
+        }
+    }
+    pub fn assessed(&self) -> Option<&Assessed> {
+        match self {
+            Candidate::Assessed(a) => Some(a),
+            Candidate::Singular { .. } => None,
+        }
+    }
+}
+
+/// The planner's result: every candidate, and the chosen one run in time.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plan {
     pub candidates: Vec<Candidate>,
     /// Index of the chosen candidate in `candidates`.
     pub selected: usize,
+    pub chosen: Assessed,
     pub reference: Reference,
-    pub direction: Direction,
-    /// The start tangent angle of the chosen path: the cubic's phi, or for a parabola
-    /// the angle of its start tangent line, in [0, pi] (rad).
-    pub phi: f64,
-    pub length: f64,
-}
-
-impl Plan {
-    pub fn chosen(&self) -> &Candidate {
-        &self.candidates[self.selected]
-    }
 }
 
 /// Start distance under which the controlled point counts as on its goal (m).
@@ -144,35 +165,21 @@ fn direction_at_goal(curve: &Curve, theta_f: f64) -> Direction {
 }
 
 /// Evaluates one candidate of a pass.
-fn assess(
-    family: Family,
-    phi: Option<f64>,
-    pass: Direction,
-    start: Vec2,
-    theta_f: f64,
-    options: &Options,
-) -> Candidate {
-    let mut c =
-        Candidate { family, phi, pass, verdict: Verdict::Admissible, curve: None, length: None, slope_error: None };
-    let curve = match Curve::new(family, start, theta_f, phi.unwrap_or(0.0)) {
+fn assess(spec: Spec, start: Vec2, theta_f: f64, options: &Options) -> Candidate {
+    let curve = match Curve::new(spec.family, start, theta_f, spec.phi.unwrap_or(0.0)) {
         Ok(curve) => curve,
-        Err(s) => {
-            c.verdict = Verdict::Singular(s);
-            return c;
-        }
+        Err(why) => return Candidate::Singular { spec, why },
     };
     let length = curve.length();
-    c.curve = Some(curve);
-    c.length = Some(length);
-    c.slope_error = Some(line_angle(curve.derivative(1.0 - options.lookahead), u(theta_f)));
-    c.verdict = if direction_at_goal(&curve, theta_f) != pass {
+    let verdict = if direction_at_goal(&curve, theta_f) != spec.pass {
         Verdict::WrongDirection
     } else if length > options.length_factor * start.norm() {
         Verdict::TooLong
     } else {
         Verdict::Admissible
     };
-    c
+    let slope_error = line_angle(curve.derivative(1.0 - options.lookahead), u(theta_f));
+    Candidate::Assessed(Assessed { spec, curve, length, slope_error, verdict })
 }
 
 /// The controlled point's goal z_f for direction s (METHOD.md section 9).
@@ -183,29 +190,19 @@ pub fn point_goal(goal: &Pose, l: f64, direction: Direction, target: Target) -> 
     }
 }
 
-fn check_pose(pose: &Pose, names: [Parameter; 3]) -> Result<(), Error> {
-    for (p, v) in names.into_iter().zip([pose.x, pose.y, pose.theta]) {
-        p.check(v)?;
-    }
-    Ok(())
-}
-
-/// Plans from `start` to `goal` for a controlled point at distance `l`, arriving `tau`
-/// seconds after `t0`.
-pub fn plan(start: Pose, goal: Pose, l: f64, tau: f64, t0: f64, options: &Options) -> Result<Plan, Error> {
-    check_pose(&start, [Parameter::X, Parameter::Y, Parameter::Theta])?;
-    check_pose(&goal, [Parameter::XGoal, Parameter::YGoal, Parameter::ThetaGoal])?;
-    Parameter::L.check(l)?;
-    Parameter::Tau.check(tau)?;
+/// Plans from `start` at time `t0` to `config.goal` for a controlled point at distance
+/// `config.l`, arriving `config.tau` seconds after `t0`.
+pub fn plan(start: Pose, config: &Config, t0: f64) -> Result<Plan, Error> {
+    validate(MEASURED_POSE, &start)?;
+    config.validate()?;
     Parameter::StartTime.check(t0)?;
-    options.validate()?;
+    let (goal, l, options) = (config.goal, config.l, &config.planner);
 
     let passes: &[Direction] = match options.direction_mode {
         DirectionMode::Auto => &[Direction::Forward, Direction::Backward],
         DirectionMode::Forward => &[Direction::Forward],
         DirectionMode::Backward => &[Direction::Backward],
     };
-    let theta_f = goal.theta;
     let mut candidates = Vec::with_capacity(80);
     let mut closest = f64::INFINITY;
     for &pass in passes {
@@ -215,7 +212,7 @@ pub fn plan(start: Pose, goal: Pose, l: f64, tau: f64, t0: f64, options: &Option
         if rel.norm() < ON_GOAL {
             continue;
         }
-        let mut add = |family, phi| candidates.push(assess(family, phi, pass, rel, theta_f, options));
+        let mut add = |family, phi| candidates.push(assess(Spec { family, phi, pass }, rel, goal.theta, options));
         add(Family::Qy, None);
         add(Family::Qx, None);
         for phi in phi_grid(options.phi_step) {
@@ -227,59 +224,62 @@ pub fn plan(start: Pose, goal: Pose, l: f64, tau: f64, t0: f64, options: &Option
         return Err(Error::StartOnGoal { distance: closest });
     }
 
-    let selected = select(&candidates).ok_or_else(|| no_candidate(&candidates, &start, &goal, l, options))?;
-    let chosen = candidates[selected];
-    let curve = chosen.curve.expect("admissible candidates have a curve");
-    let direction = chosen.pass;
-    let reference =
-        Reference { curve, goal: point_goal(&goal, l, direction, options.target), t0, tau, law: options.time_law };
+    let (selected, chosen) = select(&candidates).ok_or_else(|| no_candidate(&candidates, &start, config))?;
+    let direction = chosen.spec.pass;
+    let reference = Reference {
+        curve: chosen.curve,
+        goal: point_goal(&goal, l, direction, options.target),
+        t0,
+        tau: config.tau,
+        law: options.time_law,
+    };
     check_limits(&reference, &VirtualPoint { l, direction }, start.theta, options)?;
-    Ok(Plan {
-        phi: chosen.phi.unwrap_or_else(|| curve.start_angle()),
-        length: chosen.length.expect("admissible candidates have a length"),
-        candidates,
-        selected,
-        reference,
-        direction,
-    })
+    Ok(Plan { candidates, selected, chosen, reference })
 }
 
 /// Algorithm 1: least slope error, ties to the shorter path.
-fn select(candidates: &[Candidate]) -> Option<usize> {
-    let mut best: Option<(usize, f64, f64)> = None;
+fn select(candidates: &[Candidate]) -> Option<(usize, Assessed)> {
+    let mut best: Option<(usize, Assessed)> = None;
     for (i, c) in candidates.iter().enumerate() {
-        let (Verdict::Admissible, Some(e), Some(len)) = (c.verdict, c.slope_error, c.length) else { continue };
-        let better = match best {
+        let Candidate::Assessed(a) = c else { continue };
+        if a.verdict != Verdict::Admissible {
+            continue;
+        }
+        let better = match &best {
             None => true,
-            Some((_, be, bl)) => e < be - TIE || (e <= be + TIE && len < bl),
+            Some((_, b)) => {
+                a.slope_error < b.slope_error - TIE || (a.slope_error <= b.slope_error + TIE && a.length < b.length)
+            }
         };
         if better {
-            best = Some((i, e, len));
+            best = Some((i, *a));
         }
     }
-    best.map(|(i, _, _)| i)
+    best
 }
 
 /// The error when nothing is admissible: a lateral start is the method's known limit.
-fn no_candidate(candidates: &[Candidate], start: &Pose, goal: &Pose, l: f64, options: &Options) -> Error {
-    let count = |f: fn(&Verdict) -> bool| candidates.iter().filter(|c| f(&c.verdict)).count();
+fn no_candidate(candidates: &[Candidate], start: &Pose, config: &Config) -> Error {
+    let goal = config.goal;
     let offset = start.position() - goal.position();
     let along = offset.dot(u(goal.theta));
-    if along.abs() <= 2.0 * l {
+    if along.abs() <= 2.0 * config.l {
         return Error::PureLateralOffset { along, across: offset.cross(u(goal.theta)).abs() };
     }
+    let count = |verdict| candidates.iter().filter(|c| c.assessed().map(|a| a.verdict) == verdict).count();
     Error::NoAdmissibleCandidate {
-        singular: count(|v| matches!(v, Verdict::Singular(_))),
-        wrong_direction: count(|v| *v == Verdict::WrongDirection),
-        too_long: count(|v| *v == Verdict::TooLong),
-        length_factor: options.length_factor,
+        singular: count(None),
+        wrong_direction: count(Some(Verdict::WrongDirection)),
+        too_long: count(Some(Verdict::TooLong)),
+        length_factor: config.planner.length_factor,
     }
 }
 
 /// Refuses a plan the robot cannot follow within v_max / omega_max: the peak commands of
 /// the nominal motion scale with 1 / tau, so the shortest feasible tau follows directly.
 fn check_limits(reference: &Reference, vp: &VirtualPoint, theta0: f64, options: &Options) -> Result<(), Error> {
-    if options.v_max.is_none() && options.omega_max.is_none() {
+    let (v_max, omega_max) = (limit(options.v_max), limit(options.omega_max));
+    if v_max.is_none() && omega_max.is_none() {
         return Ok(());
     }
     let (mut v_peak, mut omega_peak) = (0.0f64, 0.0f64);
@@ -288,7 +288,7 @@ fn check_limits(reference: &Reference, vp: &VirtualPoint, theta0: f64, options: 
         omega_peak = omega_peak.max(w.omega.abs());
     });
     let ratio = |peak: f64, limit: Option<f64>| limit.map_or(0.0, |m| peak / m);
-    let worst = ratio(v_peak, options.v_max).max(ratio(omega_peak, options.omega_max));
+    let worst = ratio(v_peak, v_max).max(ratio(omega_peak, omega_max));
     if worst > 1.0 {
         return Err(Error::TauTooShort { tau: reference.tau, minimum_tau: reference.tau * worst, v_peak, omega_peak });
     }

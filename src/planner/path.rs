@@ -28,31 +28,20 @@ impl Axis {
     }
 }
 
-/// Candidate family; the numbers are the FMU's `family` output.
+/// Candidate family; its codes and labels (`codes.rs`) are the FMU's `family` output.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Family {
     /// Parabola Y = m X + c X^2 (axis parallel to y).
-    Qy = 1,
+    Qy,
     /// Parabola X = n Y + c Y^2 (axis parallel to x).
-    Qx = 2,
+    Qx,
     /// Cubic Y = a3 X^3 + a2 X^2 + m X.
-    Cy = 3,
+    Cy,
     /// Cubic X = b3 Y^3 + b2 Y^2 + n Y.
-    Cx = 4,
+    Cx,
 }
 
 impl Family {
-    pub fn code(self) -> i32 {
-        self as i32
-    }
-    pub fn name(self) -> &'static str {
-        match self {
-            Family::Qy => "Q_y",
-            Family::Qx => "Q_x",
-            Family::Cy => "C_y",
-            Family::Cx => "C_x",
-        }
-    }
     pub fn free_axis(self) -> Axis {
         match self {
             Family::Qy | Family::Cy => Axis::X,

@@ -1,0 +1,351 @@
+//! One record per user-settable parameter: its name, description, unit, rule and its
+//! place in the core's structs. The FMUs' variable tables and model descriptions, the
+//! command line and the error messages all come from these tables; a parameter is
+//! declared nowhere else.
+
+use crate::codes::{describe, Enumeration};
+use crate::controller::ControllerKind;
+use crate::error::Error;
+use crate::geometry::Pose;
+use crate::planner::{DirectionMode, Target};
+use crate::plant::Unicycle;
+use crate::reference::TimeLaw;
+use crate::regulator::Config;
+use crate::sim::{Push, Scenario};
+use std::f64::consts::FRAC_PI_2;
+
+/// The rule a Real parameter's value must obey; it also gives the model description's
+/// min and max (an open bound is advertised as its closure and stated in the description).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    Finite,
+    Positive,
+    NonNegative,
+    /// (0, 90 deg]
+    PhiStep,
+    /// (0, 1)
+    OpenUnit,
+    AtLeastOne,
+}
+
+impl Rule {
+    pub fn admits(self, value: f64) -> bool {
+        value.is_finite()
+            && match self {
+                Rule::Finite => true,
+                Rule::Positive => value > 0.0,
+                Rule::NonNegative => value >= 0.0,
+                Rule::PhiStep => value > 0.0 && value <= FRAC_PI_2 * (1.0 + 1e-12),
+                Rule::OpenUnit => value > 0.0 && value < 1.0,
+                Rule::AtLeastOne => value >= 1.0,
+            }
+    }
+
+    /// What an admitted value is, for error messages.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Rule::Finite => "a finite number",
+            Rule::Positive => "a finite number greater than 0",
+            Rule::NonNegative => "a finite number, 0 or more",
+            Rule::PhiStep => "an angle in (0, pi/2] rad, i.e. (0, 90 deg]",
+            Rule::OpenUnit => "a fraction strictly between 0 and 1",
+            Rule::AtLeastOne => "a finite number, 1 or more",
+        }
+    }
+
+    /// The closed interval the model description advertises (min, max).
+    pub fn bounds(self) -> (Option<f64>, Option<f64>) {
+        match self {
+            Rule::Finite => (None, None),
+            Rule::Positive | Rule::NonNegative => (Some(0.0), None),
+            Rule::PhiStep => (Some(0.0), Some(FRAC_PI_2)),
+            Rule::OpenUnit => (Some(0.0), Some(1.0)),
+            Rule::AtLeastOne => (Some(1.0), None),
+        }
+    }
+
+    /// The interval in words where a bound is open (min/max cannot say so).
+    pub fn open_interval(self) -> Option<&'static str> {
+        match self {
+            Rule::Positive => Some("> 0"),
+            Rule::PhiStep => Some("(0, 90 deg]"),
+            Rule::OpenUnit => Some("(0, 1)"),
+            Rule::Finite | Rule::NonNegative | Rule::AtLeastOne => None,
+        }
+    }
+}
+
+/// What kind of value a parameter takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    Real { unit: &'static str, display_unit: Option<&'static str>, rule: Rule },
+    /// An enumeration set by its code.
+    Choice { choices: &'static [(i32, &'static str)] },
+}
+
+/// How a table entry reads and writes its value in the group's struct `S`.
+pub enum Access<S> {
+    Real { get: fn(&S) -> f64, set: fn(&mut S, f64) },
+    Choice { get: fn(&S) -> i32, set: fn(&mut S, i32) -> Option<()> },
+}
+
+/// A parameter and where it lives in `S`.
+pub struct Param<S: 'static> {
+    pub parameter: Parameter,
+    pub access: Access<S>,
+}
+
+impl<S> Param<S> {
+    /// Sets a Real parameter if its rule admits the value.
+    pub fn set_real(&self, s: &mut S, value: f64) -> Result<(), Error> {
+        match self.access {
+            Access::Real { set, .. } => {
+                set(s, self.parameter.check(value)?);
+                Ok(())
+            }
+            Access::Choice { .. } => Err(Error::NotReal { parameter: self.parameter }),
+        }
+    }
+
+    /// Sets an enumeration parameter from its code.
+    pub fn set_code(&self, s: &mut S, code: i32) -> Result<(), Error> {
+        let invalid = Error::InvalidOption { parameter: self.parameter, value: code.into() };
+        match self.access {
+            Access::Choice { set, .. } => set(s, code).ok_or(invalid),
+            Access::Real { .. } => Err(invalid),
+        }
+    }
+
+    /// Sets the parameter from text, as the command line gives it.
+    pub fn parse(&self, s: &mut S, text: &str) -> Result<(), Error> {
+        let not_a_number = || Error::NotANumber { parameter: self.parameter, text: text.to_string() };
+        match self.access {
+            Access::Real { .. } => self.set_real(s, text.trim().parse().map_err(|_| not_a_number())?),
+            Access::Choice { .. } => self.set_code(s, text.trim().parse().map_err(|_| not_a_number())?),
+        }
+    }
+
+    /// Whether the value held in `s` obeys the rule.
+    pub fn check(&self, s: &S) -> Result<(), Error> {
+        match self.access {
+            Access::Real { get, .. } => self.parameter.check(get(s)).map(|_| ()),
+            Access::Choice { .. } => Ok(()), // a typed enumeration holds no invalid value
+        }
+    }
+}
+
+/// Checks every parameter of a group held in `s`.
+pub fn validate<S>(table: &[Param<S>], s: &S) -> Result<(), Error> {
+    table.iter().try_for_each(|p| p.check(s))
+}
+
+macro_rules! kind {
+    (real($unit:literal, $rule:ident)) => {
+        Kind::Real { unit: $unit, display_unit: None, rule: Rule::$rule }
+    };
+    (real($unit:literal, $rule:ident, $display:literal)) => {
+        Kind::Real { unit: $unit, display_unit: Some($display), rule: Rule::$rule }
+    };
+    (choice($ty:ty)) => {
+        Kind::Choice { choices: <$ty as Enumeration>::CHOICES }
+    };
+}
+
+macro_rules! access {
+    ($s:ty, real $($field:ident).+) => {
+        Access::Real { get: |s: &$s| s.$($field).+, set: |s: &mut $s, v| s.$($field).+ = v }
+    };
+    ($s:ty, choice $($field:ident).+) => {
+        Access::Choice {
+            get: |s: &$s| s.$($field).+.code(),
+            set: |s: &mut $s, code| Some(s.$($field).+ = Enumeration::from_code(code)?),
+        }
+    };
+}
+
+macro_rules! parameters {
+    ($(
+        $(#[$doc:meta])*
+        $group:ident: $s:ty {
+            $($variant:ident $name:literal: $kind:ident($($args:tt)*) = $($field:ident).+, $description:literal;)+
+        }
+    )+) => {
+        /// Every parameter a user can set, named as in the FMUs and the command-line tool.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum Parameter {
+            $($($variant,)+)+
+        }
+
+        impl Parameter {
+            /// The name users set it by.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $($(Parameter::$variant => $name,)+)+
+                }
+            }
+            /// What it is, without the admitted range (see `description`).
+            pub fn meaning(self) -> &'static str {
+                match self {
+                    $($(Parameter::$variant => $description,)+)+
+                }
+            }
+            pub fn kind(self) -> Kind {
+                match self {
+                    $($(Parameter::$variant => kind!($kind($($args)*)),)+)+
+                }
+            }
+        }
+
+        $(
+            $(#[$doc])*
+            pub const $group: &[Param<$s>] = &[
+                $(Param { parameter: Parameter::$variant, access: access!($s, $kind $($field).+) },)+
+            ];
+        )+
+    };
+}
+
+parameters! {
+    /// PoseRegulator's parameters, in the FMU's order.
+    REGULATOR: Config {
+        Controller "controller": choice(ControllerKind) = controller, "Tracker";
+        Kp "kp": real("1/s", NonNegative) = gains.kp, "PIC proportional gain";
+        Ki "ki": real("1/s2", NonNegative) = gains.ki, "PIC integral gain";
+        K1 "k1": real("", NonNegative) = gains.k1, "STC gain k1 (m^1/2/s)";
+        K2 "k2": real("", NonNegative) = gains.k2, "STC gain k2 (m/s2)";
+        L "l": real("m", Positive) = l, "Distance of the virtual point from the axle";
+        Tau "tau": real("s", Positive) = tau, "Arrival time after the start time";
+        XGoal "x_goal": real("m", Finite) = goal.x, "Goal x";
+        YGoal "y_goal": real("m", Finite) = goal.y, "Goal y";
+        ThetaGoal "theta_goal": real("rad", Finite, "deg") = goal.theta, "Goal heading";
+        DirectionMode "direction_mode": choice(DirectionMode) = planner.direction_mode, "";
+        Target "target": choice(Target) = planner.target, "";
+        TimeLaw "time_law": choice(TimeLaw) = planner.time_law, "";
+        PhiStep "phi_step": real("rad", PhiStep, "deg") = planner.phi_step, "Step of the cubics' start-angle grid";
+        Lookahead "lookahead": real("1", OpenUnit) = planner.lookahead,
+            "Fraction of the path left where the slope error is taken";
+        LengthFactor "length_factor": real("1", AtLeastOne) = planner.length_factor,
+            "Longest admissible path over the straight distance";
+        VMax "v_max": real("m/s", NonNegative) = planner.v_max, "Linear speed limit checked when planning, 0 = none";
+        OmegaMax "omega_max": real("rad/s", NonNegative) = planner.omega_max,
+            "Angular speed limit checked when planning, 0 = none";
+    }
+    /// The measured pose PoseRegulator plans from and tracks with (its inputs).
+    MEASURED_POSE: Pose {
+        X "x": real("m", Finite) = x, "Measured x of the axle centre";
+        Y "y": real("m", Finite) = y, "Measured y of the axle centre";
+        Theta "theta": real("rad", Finite, "deg") = theta, "Measured heading";
+    }
+    /// The Unicycle's start pose.
+    START_POSE: Pose {
+        X0 "x0": real("m", Finite) = x, "Initial x";
+        Y0 "y0": real("m", Finite) = y, "Initial y";
+        Theta0 "theta0": real("rad", Finite, "deg") = theta, "Initial heading";
+    }
+    /// The Unicycle's parameters, in the FMU's order.
+    PLANT: Unicycle {
+        D1 "d1": real("m/s", Finite) = d1.offset, "Constant disturbance on v";
+        D2 "d2": real("rad/s", Finite) = d2.offset, "Constant disturbance on omega";
+        D1Amp "d1_amp": real("m/s", NonNegative) = d1.amplitude, "Amplitude of the sinusoid added to d1";
+        D1Freq "d1_freq": real("Hz", NonNegative) = d1.frequency, "Frequency of the sinusoid added to d1";
+        D2Amp "d2_amp": real("rad/s", NonNegative) = d2.amplitude, "Amplitude of the sinusoid added to d2";
+        D2Freq "d2_freq": real("Hz", NonNegative) = d2.frequency, "Frequency of the sinusoid added to d2";
+        SaturationV "v_max": real("m/s", NonNegative) = v_max, "Saturation of |v|, 0 = none";
+        SaturationOmega "omega_max": real("rad/s", NonNegative) = omega_max, "Saturation of |omega|, 0 = none";
+    }
+    /// The native closed loop's time grid (the command line's run options).
+    RUN: Scenario {
+        StartTime "start_time": real("s", Finite) = start_time, "Start time t0";
+        StopTime "stop_time": real("s", Finite) = stop_time, "Stop time";
+        StepSize "step_size": real("s", Positive) = step_size, "Control and communication step";
+    }
+    /// A push of the native closed loop.
+    PUSH: Push {
+        PushStart "push start": real("s", Finite) = start, "When the push begins";
+        PushDuration "push duration": real("s", NonNegative) = duration, "How long it lasts";
+        PushVx "push_vx": real("m/s", Finite) = velocity.x, "World-frame push velocity, x";
+        PushVy "push_vy": real("m/s", Finite) = velocity.y, "World-frame push velocity, y";
+    }
+}
+
+impl Parameter {
+    /// The description users read: the meaning, the admitted choices or the open interval.
+    pub fn description(self) -> String {
+        let meaning = self.meaning();
+        let range = match self.kind() {
+            Kind::Choice { choices } => Some(describe(choices)),
+            Kind::Real { rule, .. } => rule.open_interval().map(String::from),
+        };
+        match (meaning.is_empty(), range) {
+            (_, None) => meaning.to_string(),
+            (true, Some(range)) => range,
+            (false, Some(range)) if matches!(self.kind(), Kind::Choice { .. }) => format!("{meaning}: {range}"),
+            (false, Some(range)) => format!("{meaning}, {range}"),
+        }
+    }
+
+    /// The rule of a Real parameter (an enumeration admits its codes only).
+    pub fn rule(self) -> Option<Rule> {
+        match self.kind() {
+            Kind::Real { rule, .. } => Some(rule),
+            Kind::Choice { .. } => None,
+        }
+    }
+
+    /// `Ok(value)` when the value obeys the parameter's rule.
+    pub fn check(self, value: f64) -> Result<f64, Error> {
+        match self.rule() {
+            Some(rule) if rule.admits(value) => Ok(value),
+            Some(_) => Err(Error::InvalidParameter { parameter: self, value }),
+            None => Err(Error::NotReal { parameter: self }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn descriptions_state_choices_and_open_bounds() {
+        assert_eq!(Parameter::Controller.description(), "Tracker: 1 PIC, 2 STC");
+        assert_eq!(Parameter::TimeLaw.description(), "0 quintic, 1 linear");
+        assert_eq!(Parameter::L.description(), "Distance of the virtual point from the axle, > 0");
+        assert_eq!(Parameter::Kp.description(), "PIC proportional gain");
+        assert_eq!(Parameter::Lookahead.rule().unwrap().bounds(), (Some(0.0), Some(1.0)));
+    }
+
+    #[test]
+    fn tables_set_check_and_parse() {
+        let mut config = Config::default();
+        let l = REGULATOR.iter().find(|p| p.parameter == Parameter::L).unwrap();
+        assert_eq!(l.parse(&mut config, "0.2"), Ok(()));
+        assert_eq!(config.l, 0.2);
+        let e = l.set_real(&mut config, 0.0).unwrap_err();
+        assert_eq!(e.to_string(), "invalid parameter l = 0: it must be a finite number greater than 0");
+        assert_eq!(config.l, 0.2, "a refused value changes nothing");
+        assert!(matches!(l.parse(&mut config, "x"), Err(Error::NotANumber { .. })));
+        let controller = &REGULATOR[0];
+        controller.set_code(&mut config, 2).unwrap();
+        assert_eq!(config.controller, ControllerKind::Stc);
+        let e = controller.set_code(&mut config, 3).unwrap_err();
+        assert_eq!(e.to_string(), "invalid option controller = 3: allowed are 1 PIC, 2 STC");
+        config.l = f64::NAN;
+        assert!(matches!(validate(REGULATOR, &config), Err(Error::InvalidParameter { parameter: Parameter::L, .. })));
+    }
+
+    #[test]
+    fn names_are_unique_within_a_group() {
+        fn unique<S>(table: &[Param<S>]) {
+            for (i, p) in table.iter().enumerate() {
+                assert!(table[..i].iter().all(|q| q.parameter.name() != p.parameter.name()), "{:?}", p.parameter);
+            }
+        }
+        unique(REGULATOR);
+        unique(MEASURED_POSE);
+        unique(START_POSE);
+        unique(PLANT);
+        unique(RUN);
+        unique(PUSH);
+    }
+}
