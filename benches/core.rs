@@ -4,14 +4,13 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use posereg::controller::Sample;
 use posereg::virtual_point::VirtualPoint;
-use posereg::{paper, plan, simulate, Controller, Direction, Gains, Options, Pose, Vec2};
+use posereg::{paper, plan, simulate, Config, Controller, Direction, Gains, Pose, Vec2};
 use std::hint::black_box;
 
 fn planning(c: &mut Criterion) {
-    let start = Pose::new(3.0, 2.0, std::f64::consts::PI);
-    let goal = Pose::new(0.0, 0.0, 150f64.to_radians());
+    let config = Config { goal: Pose::new(0.0, 0.0, 150f64.to_radians()), ..Config::default() };
     c.bench_function("plan: paper start, 40 candidates a pass", |b| {
-        b.iter(|| plan(black_box(start), black_box(goal), 0.1, 30.0, 0.0, &Options::default()).unwrap())
+        b.iter(|| plan(black_box(paper::START), black_box(&config), 0.0).unwrap())
     });
 }
 
@@ -32,7 +31,7 @@ fn controller_step(c: &mut Criterion) {
 
 fn closed_loop(c: &mut Criterion) {
     let mut scenario = paper::four_goals(150.0, Gains::PAPER_PIC);
-    scenario.duration = 30.0;
+    scenario.stop_time = 30.0;
     c.bench_function("closed loop: 30 s at 10 ms, PIC", |b| b.iter(|| simulate(black_box(&scenario)).unwrap()));
 }
 

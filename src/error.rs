@@ -83,4 +83,3 @@ impl fmt::Display for Error {
 }
 
 impl std::error::Error for Error {}
-

@@ -78,9 +78,15 @@ impl Rule {
 /// What kind of value a parameter takes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
-    Real { unit: &'static str, display_unit: Option<&'static str>, rule: Rule },
+    Real {
+        unit: &'static str,
+        display_unit: Option<&'static str>,
+        rule: Rule,
+    },
     /// An enumeration set by its code.
-    Choice { choices: &'static [(i32, &'static str)] },
+    Choice {
+        choices: &'static [(i32, &'static str)],
+    },
 }
 
 /// How a table entry reads and writes its value in the group's struct `S`.

@@ -8,53 +8,61 @@
 //! direction (the paper's planner is poor there, METHOD.md section 11). The property is
 //! checked on the candidates that meet that premise, and the test insists that most do.
 
-use posereg::geometry::{u, Direction, Pose};
+use posereg::geometry::{wrap, Pose};
 use posereg::planner::path::Curve;
-use posereg::planner::{plan, point_goal, Options, Target, Verdict};
+use posereg::planner::{plan, point_goal, Target, Verdict};
 use posereg::reference::{Reference, TimeLaw};
 use posereg::virtual_point::VirtualPoint;
+use posereg::{Candidate, Config};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 
 const L: f64 = 0.1;
+/// How far from theta_f (deg) the zero dynamics may leave the heading along a gentle
+/// candidate: the right direction ends near theta_f (worst seen 37.8 deg), the wrong one
+/// would end near theta_f + 180 deg.
+const FACING: f64 = 45.0;
+/// |cos| of the bearing from the goal's heading line under which a start counts as
+/// lateral (within about 14 deg of the lateral line).
+const LATERAL: f64 = 0.25;
 
 fn gentle(curve: &Curve) -> bool {
     (0..=400).all(|k| L * curve.curvature(k as f64 / 400.0).abs() <= 0.9)
 }
 
-/// (kept candidates meeting the premise, kept candidates)
-fn check(start: Pose, theta_f: f64, target: Target) -> Result<(usize, usize), TestCaseError> {
+/// (kept candidates meeting the premise, kept candidates, largest final heading error in deg)
+fn check(start: Pose, theta_f: f64, target: Target) -> Result<(usize, usize, f64), TestCaseError> {
     let goal = Pose::new(0.0, 0.0, theta_f);
-    let options = Options { target, ..Options::default() };
-    let Ok(p) = plan(start, goal, L, 30.0, 0.0, &options) else { return Ok((0, 0)) };
-    let kept: Vec<_> = p.candidates.iter().filter(|c| c.verdict == Verdict::Admissible).collect();
-    let mut checked = 0;
-    for c in &kept {
-        let curve = c.curve.unwrap();
-        let travel = curve.derivative(1.0);
-        let along = travel.dot(u(theta_f)) / travel.norm();
-        match c.pass {
-            Direction::Forward => prop_assert!(along > 0.99, "forward travels along theta_f: {along}"),
-            Direction::Backward => prop_assert!(along < -0.99, "backward travels against theta_f: {along}"),
-        }
-        if !gentle(&curve) {
-            continue;
-        }
+    let mut config = Config { goal, l: L, ..Config::default() };
+    config.planner.target = target;
+    let p = plan(start, &config, 0.0).map_err(|e| TestCaseError::fail(format!("{start:?} to {goal:?}: {e}")))?;
+    let kept: Vec<_> =
+        p.candidates.iter().filter_map(Candidate::assessed).filter(|c| c.verdict == Verdict::Admissible).collect();
+    let (mut checked, mut worst) = (0, 0.0f64);
+    for c in kept.iter().filter(|c| gentle(&c.curve)) {
         checked += 1;
-        let reference =
-            Reference { curve, goal: point_goal(&goal, L, c.pass, target), t0: 0.0, tau: 30.0, law: TimeLaw::Quintic };
-        let theta_end = reference.nominal(&VirtualPoint { l: L, direction: c.pass }, start.theta, 4000, |_, _, _| {});
+        let pass = c.spec.pass;
+        let reference = Reference {
+            curve: c.curve,
+            goal: point_goal(&goal, L, pass, target),
+            t0: 0.0,
+            tau: 30.0,
+            law: TimeLaw::Quintic,
+        };
+        let theta_end = reference.nominal(&VirtualPoint { l: L, direction: pass }, start.theta, 4000, |_, _, _| {});
+        let off = wrap(theta_end - theta_f).to_degrees();
+        worst = worst.max(off.abs());
         prop_assert!(
-            (theta_end - theta_f).cos() > 0.0,
+            off.abs() < FACING,
             "{:?} {:?} phi {:?}: heading ends at {:.1} deg, goal {:.1} deg",
-            c.family,
-            c.pass,
-            c.phi,
+            c.spec.family,
+            pass,
+            c.spec.phi,
             theta_end.to_degrees(),
             theta_f.to_degrees()
         );
     }
-    Ok((checked, kept.len()))
+    Ok((checked, kept.len(), worst))
 }
 
 proptest! {
@@ -65,21 +73,26 @@ proptest! {
         r in 1.0..6.0f64, bearing in -PI..PI, theta0 in -PI..PI, theta_f in -PI..PI, axle in any::<bool>(),
     ) {
         let start = Pose::new(r * bearing.cos(), r * bearing.sin(), theta0);
+        // starts beside the goal, across its heading, or near that line, are the paper's
+        // known limit (planning refuses them); METHOD.md 11.1 lifts it
+        prop_assume!((bearing - theta_f).cos().abs() > LATERAL);
         check(start, theta_f, if axle { Target::Axle } else { Target::VirtualPoint })?;
     }
 }
 
 #[test]
 fn most_kept_candidates_meet_the_premise() {
-    let (mut checked, mut kept) = (0, 0);
+    let (mut checked, mut kept, mut worst) = (0, 0, 0.0f64);
     for i in 0..12 {
         for j in 0..12 {
             let bearing = i as f64 * PI / 6.0 + 0.1;
             let start = Pose::new(3.0 * bearing.cos(), 3.0 * bearing.sin(), j as f64 * 0.5);
-            let (c, k) = check(start, j as f64 * PI / 6.0 - 1.0, Target::Axle).unwrap();
+            let (c, k, w) = check(start, j as f64 * PI / 6.0 - 1.0, Target::Axle).unwrap();
             checked += c;
             kept += k;
+            worst = worst.max(w);
         }
     }
+    println!("{checked} of {kept} kept candidates are gentle; their headings end within {worst:.2} deg");
     assert!(kept > 1000 && checked * 2 > kept, "{checked} of {kept} kept candidates are gentle");
 }

@@ -6,7 +6,7 @@ use posereg::plant::Disturbance;
 use posereg::{paper, simulate, Gains, Scenario, Unicycle};
 
 fn with_disturbance(mut s: Scenario, d1: Disturbance, d2: Disturbance) -> Scenario {
-    s.plant = Unicycle { d1, d2, ..Default::default() };
+    s.plant = Unicycle { d1, d2, ..s.plant };
     s
 }
 
@@ -15,7 +15,7 @@ fn pic_rejects_constant_disturbances_exactly_while_turning() {
     let (d1, d2) = (0.1, -0.1);
     let mut base = paper::four_goals(150.0, Gains::PAPER_PIC);
     base.config.tau = 60.0;
-    base.duration = 90.0;
+    base.stop_time = 90.0;
     let clean = simulate(&with_disturbance(base.clone(), Disturbance::default(), Disturbance::default())).unwrap();
     let hit = simulate(&with_disturbance(base, Disturbance::constant(d1), Disturbance::constant(d2))).unwrap();
     let mut turning = 0;
@@ -68,7 +68,7 @@ proptest::proptest! {
             Disturbance::constant(d1),
             Disturbance::constant(d2),
         );
-        s.duration = 50.0;
+        s.stop_time = 50.0;
         let o = simulate(&s).unwrap();
         let last = o.trajectory.last().unwrap();
         proptest::prop_assert!((last.command.v + d1).abs() < 1e-6 && (last.command.omega + d2).abs() < 1e-6, "{:?}", last.command);

@@ -1,11 +1,10 @@
 //! Every bad parameter and every planning failure (METHOD.md section 10) comes back as
 //! its own error, with a message that names the cause.
 
-use posereg::{Error, Parameter};
+use posereg::parameters::{Param, REGULATOR};
 use posereg::plant::Disturbance;
-use posereg::{
-    simulate, Config, ControllerKind, DirectionMode, Gains, Options, Pose, Regulator, Scenario, Target, TimeLaw,
-};
+use posereg::{plan, simulate, Config, DirectionMode, Gains, Options, Pose, Scenario, Target};
+use posereg::{Error, Parameter};
 use std::f64::consts::PI;
 
 fn refused(s: &Scenario) -> Error {
@@ -34,51 +33,62 @@ fn each_bad_parameter_is_named() {
     assert_invalid(with(&|s| s.config.l = -0.1), Parameter::L, -0.1);
     assert_invalid(with(&|s| s.config.tau = 0.0), Parameter::Tau, 0.0);
     assert_invalid(with(&|s| s.config.tau = f64::INFINITY), Parameter::Tau, f64::INFINITY);
-    assert_invalid(with(&|s| s.config.gains = Gains::Pic { kp: -1.0, ki: 1.5 }), Parameter::Kp, -1.0);
-    assert_invalid(with(&|s| s.config.gains = Gains::Pic { kp: 1.5, ki: f64::NAN }), Parameter::Ki, f64::NAN);
-    assert_invalid(with(&|s| s.config.gains = Gains::Stc { k1: -0.6, k2: 0.03 }), Parameter::K1, -0.6);
-    assert_invalid(with(&|s| s.config.gains = Gains::Stc { k1: 0.6, k2: -0.03 }), Parameter::K2, -0.03);
+    assert_invalid(with(&|s| s.config.set_gains(Gains::Pic { kp: -1.0, ki: 1.5 })), Parameter::Kp, -1.0);
+    assert_invalid(with(&|s| s.config.set_gains(Gains::Pic { kp: 1.5, ki: f64::NAN })), Parameter::Ki, f64::NAN);
+    assert_invalid(with(&|s| s.config.set_gains(Gains::Stc { k1: -0.6, k2: 0.03 })), Parameter::K1, -0.6);
+    assert_invalid(with(&|s| s.config.set_gains(Gains::Stc { k1: 0.6, k2: -0.03 })), Parameter::K2, -0.03);
+    // the unused tracker's gains are checked too
+    assert_invalid(with(&|s| s.config.gains.k1 = -1.0), Parameter::K1, -1.0);
     assert_invalid(with(&|s| s.config.planner.phi_step = 0.0), Parameter::PhiStep, 0.0);
     assert_invalid(with(&|s| s.config.planner.phi_step = 1.6), Parameter::PhiStep, 1.6);
     assert_invalid(with(&|s| s.config.planner.lookahead = 0.0), Parameter::Lookahead, 0.0);
     assert_invalid(with(&|s| s.config.planner.lookahead = 1.0), Parameter::Lookahead, 1.0);
     assert_invalid(with(&|s| s.config.planner.length_factor = 0.99), Parameter::LengthFactor, 0.99);
-    assert_invalid(with(&|s| s.config.planner.v_max = Some(-1.0)), Parameter::VMax, -1.0);
-    assert_invalid(with(&|s| s.config.planner.omega_max = Some(0.0)), Parameter::OmegaMax, 0.0);
-    assert_invalid(with(&|s| s.goal.x = f64::NAN), Parameter::XGoal, f64::NAN);
-    assert_invalid(with(&|s| s.goal.y = f64::NEG_INFINITY), Parameter::YGoal, f64::NEG_INFINITY);
-    assert_invalid(with(&|s| s.goal.theta = f64::NAN), Parameter::ThetaGoal, f64::NAN);
+    assert_invalid(with(&|s| s.config.planner.v_max = -1.0), Parameter::VMax, -1.0);
+    assert_invalid(with(&|s| s.config.planner.omega_max = f64::NAN), Parameter::OmegaMax, f64::NAN);
+    assert_invalid(with(&|s| s.config.goal.x = f64::NAN), Parameter::XGoal, f64::NAN);
+    assert_invalid(with(&|s| s.config.goal.y = f64::NEG_INFINITY), Parameter::YGoal, f64::NEG_INFINITY);
+    assert_invalid(with(&|s| s.config.goal.theta = f64::NAN), Parameter::ThetaGoal, f64::NAN);
     assert_invalid(with(&|s| s.start.x = f64::NAN), Parameter::X, f64::NAN);
     assert_invalid(with(&|s| s.start.y = f64::INFINITY), Parameter::Y, f64::INFINITY);
     assert_invalid(with(&|s| s.start.theta = f64::NAN), Parameter::Theta, f64::NAN);
     assert_invalid(with(&|s| s.plant.d1 = Disturbance::constant(f64::NAN)), Parameter::D1, f64::NAN);
     assert_invalid(with(&|s| s.plant.d2.amplitude = -0.1), Parameter::D2Amp, -0.1);
     assert_invalid(with(&|s| s.plant.d1.frequency = -1.0), Parameter::D1Freq, -1.0);
-    assert_invalid(with(&|s| s.plant.v_max = Some(0.0)), Parameter::VMax, 0.0);
+    assert_invalid(with(&|s| s.plant.v_max = -0.5), Parameter::SaturationV, -0.5);
     let push = |start, duration| posereg::Push { start, duration, velocity: posereg::Vec2::new(0.0, 0.3) };
     assert_invalid(with(&|s| s.pushes.push(push(f64::NAN, 1.0))), Parameter::PushStart, f64::NAN);
     assert_invalid(with(&|s| s.pushes.push(push(10.0, -1.0))), Parameter::PushDuration, -1.0);
-    assert_invalid(with(&|s| s.step = 0.0), Parameter::StepSize, 0.0);
-    assert_invalid(with(&|s| s.duration = -1.0), Parameter::Duration, -1.0);
-    assert_invalid(with(&|s| s.t0 = f64::NAN), Parameter::StartTime, f64::NAN);
+    assert_invalid(with(&|s| s.step_size = 0.0), Parameter::StepSize, 0.0);
+    assert_invalid(with(&|s| s.stop_time = f64::INFINITY), Parameter::StopTime, f64::INFINITY);
+    assert_invalid(with(&|s| s.start_time = f64::NAN), Parameter::StartTime, f64::NAN);
+    let e = refused(&with(&|s| s.stop_time = -1.0));
+    assert_eq!(e, Error::EmptyRun { start_time: 0.0, stop_time: -1.0 });
+    assert!(e.to_string().contains("stop time -1 s must be after the start time 0 s"), "{e}");
 }
 
 #[test]
 fn bad_option_codes_are_named() {
-    for (e, name) in [
-        (ControllerKind::from_code(0).unwrap_err(), "controller"),
-        (DirectionMode::from_code(3).unwrap_err(), "direction_mode"),
-        (Target::from_code(2).unwrap_err(), "target"),
-        (TimeLaw::from_code(-1).unwrap_err(), "time_law"),
-    ] {
-        assert!(matches!(e, Error::InvalidOption { name: n, .. } if n == name), "{e}");
-        assert!(e.to_string().contains(name));
+    let choice = |p: Parameter| REGULATOR.iter().find(|d| d.parameter == p).unwrap();
+    for (parameter, code) in
+        [(Parameter::Controller, 0), (Parameter::DirectionMode, 3), (Parameter::Target, 2), (Parameter::TimeLaw, -1)]
+    {
+        let mut config = Config::default();
+        let e = choice(parameter).set_code(&mut config, code).unwrap_err();
+        assert_eq!(e, Error::InvalidOption { parameter, value: code.into() });
+        assert!(
+            e.to_string().starts_with(&format!("invalid option {} = {code}: allowed are ", parameter.name())),
+            "{e}"
+        );
+        assert_eq!(config, Config::default(), "a refused code changes nothing");
     }
+    let real: &Param<Config> = choice(Parameter::Controller);
+    assert_eq!(real.set_real(&mut Config::default(), 1.0), Err(Error::NotReal { parameter: Parameter::Controller }));
 }
 
 fn plan_error(start: Pose, goal: Pose, options: Options) -> Error {
-    let config = Config { planner: options, ..Config::default() };
-    Regulator::new(&config, start, goal, 0.0).expect_err("planning must fail")
+    let config = Config { goal, planner: options, ..Config::default() };
+    plan(start, &config, 0.0).expect_err("planning must fail")
 }
 
 #[test]
@@ -120,11 +130,11 @@ fn no_admissible_candidate() {
 fn tau_too_short_names_the_shortest_feasible_tau() {
     let start = Pose::new(3.0, 2.0, PI);
     let goal = Pose::new(0.0, 0.0, 0.0);
-    let limited = Options { v_max: Some(0.1), omega_max: Some(3.0), ..Options::default() };
+    let limited = Options { v_max: 0.1, omega_max: 3.0, ..Options::default() };
     let Error::TauTooShort { minimum_tau, v_peak, .. } = plan_error(start, goal, limited) else { panic!() };
     assert!(v_peak > 0.1 && minimum_tau > 30.0, "{v_peak} {minimum_tau}");
-    let config = Config { tau: minimum_tau * 1.01, planner: limited, ..Config::default() };
-    Regulator::new(&config, start, goal, 0.0).expect("a slightly longer tau is feasible");
-    let config = Config { tau: minimum_tau * 0.99, planner: limited, ..Config::default() };
-    assert!(matches!(Regulator::new(&config, start, goal, 0.0), Err(Error::TauTooShort { .. })));
+    let config = Config { tau: minimum_tau * 1.01, goal, planner: limited, ..Config::default() };
+    plan(start, &config, 0.0).expect("a slightly longer tau is feasible");
+    let config = Config { tau: minimum_tau * 0.99, goal, planner: limited, ..Config::default() };
+    assert!(matches!(plan(start, &config, 0.0), Err(Error::TauTooShort { .. })));
 }

@@ -3,7 +3,7 @@
 
 use posereg::geometry::{u, Vec2};
 use posereg::planner::path::{Curve, Family, Singularity};
-use posereg::{plan, Options, Pose};
+use posereg::{plan, Candidate, Config, Pose};
 use proptest::prelude::*;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -78,14 +78,13 @@ proptest! {
     ) {
         let theta_f = if snap { q as f64 * FRAC_PI_2 } else { theta_f };
         let start = Pose::new(x, y, theta0);
-        if let Ok(p) = plan(start, Pose::new(0.0, 0.0, theta_f), 0.1, 30.0, 0.0, &Options::default()) {
-            for c in &p.candidates {
-                prop_assert_eq!(c.curve.is_none(), matches!(c.verdict, posereg::planner::Verdict::Singular(_)));
-                for v in [c.length, c.slope_error, c.phi].into_iter().flatten() {
-                    prop_assert!(v.is_finite());
-                }
+        let config = Config { goal: Pose::new(0.0, 0.0, theta_f), ..Config::default() };
+        if let Ok(p) = plan(start, &config, 0.0) {
+            for c in p.candidates.iter().filter_map(Candidate::assessed) {
+                let phi = c.spec.phi.unwrap_or(0.0);
+                prop_assert!(c.length.is_finite() && c.slope_error.is_finite() && phi.is_finite());
             }
-            prop_assert!(p.phi.is_finite() && p.length.is_finite());
+            prop_assert!(p.chosen.start_angle().is_finite() && p.chosen.length.is_finite());
             for k in 0..=30 {
                 let (z, dz) = p.reference.at(k as f64);
                 prop_assert!(z.is_finite() && dz.is_finite());
@@ -96,9 +95,9 @@ proptest! {
 
 #[test]
 fn the_paper_grid_has_forty_candidates_a_pass() {
-    let p = plan(Pose::new(3.0, 2.0, PI), Pose::new(0.0, 0.0, 0.0), 0.1, 30.0, 0.0, &Options::default()).unwrap();
+    let p = plan(Pose::new(3.0, 2.0, PI), &Config::default(), 0.0).unwrap();
     assert_eq!(p.candidates.len(), 80);
     // theta_f = 0: both Q_x and C_x are singular (sin theta_f = 0), and C_y at phi = 90 deg
-    let singular = p.candidates.iter().filter(|c| c.curve.is_none()).count();
+    let singular = p.candidates.iter().filter(|c| matches!(c, Candidate::Singular { .. })).count();
     assert_eq!(singular, 2 * (1 + 19 + 1));
 }

@@ -1,9 +1,9 @@
 //! `posereg plan|simulate [name=value ...] [--csv FILE]`: the core's planner and native
 //! closed loop, taking the parameter names of PoseRegulator.fmu and Unicycle.fmu.
 
-use posereg::Parameter;
 use posereg::planner::Verdict;
 use posereg::sim::Outcome;
+use posereg::Parameter;
 use posereg::{
     simulate, ControllerKind, DirectionMode, Error, GainSet, Plan, Push, Regulator, Scenario, Target, TimeLaw, Vec2,
 };

@@ -5,8 +5,8 @@
 pub mod path;
 
 use crate::error::Error;
-use crate::parameters::Parameter;
 use crate::geometry::{line_angle, u, Direction, Pose, Vec2};
+use crate::parameters::Parameter;
 use crate::parameters::{validate, MEASURED_POSE};
 use crate::reference::{Reference, TimeLaw};
 use crate::regulator::Config;
@@ -114,7 +114,10 @@ impl Assessed {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Candidate {
     /// Its computation is singular: never evaluated.
-    Singular { spec: Spec, why: Singularity },
+    Singular {
+        spec: Spec,
+        why: Singularity,
+    },
     Assessed(Assessed),
 }
 
