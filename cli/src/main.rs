@@ -1,142 +1,119 @@
-//! `posereg plan|simulate [name=value ...] [--csv FILE]`: the core's planner and native
-//! closed loop, taking the parameter names of PoseRegulator.fmu and Unicycle.fmu.
+//! `posereg plan|simulate|parameters [name=value ...] [--csv FILE]`: the core's planner
+//! and native closed loop, taking the parameter names of PoseRegulator.fmu and
+//! Unicycle.fmu; the names, rules and messages are the core's parameter descriptors.
 
-use posereg::planner::Verdict;
+use posereg::codes::Enumeration;
+use posereg::parameters::{Kind, Param, Parameter, PLANT, REGULATOR, RUN, START_POSE};
+use posereg::planner::{Candidate, Verdict};
 use posereg::sim::Outcome;
-use posereg::Parameter;
-use posereg::{
-    simulate, ControllerKind, DirectionMode, Error, GainSet, Plan, Push, Regulator, Scenario, Target, TimeLaw, Vec2,
-};
+use posereg::{plan, simulate, Plan, Push, Scenario, Vec2};
 use serde_json::{json, Value};
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: posereg (plan | simulate) [name=value ...] [--csv FILE]
-
-PoseRegulator parameters: controller kp ki k1 k2 l tau x_goal y_goal theta_goal
-  direction_mode target time_law phi_step lookahead length_factor
-Unicycle parameters: x0 y0 theta0 d1 d2 d1_amp d1_freq d2_amp d2_freq
-Both: v_max omega_max (0 = none; regulator.v_max / plant.v_max etc. set one only)
-Run: start_time (0) stop_time (32) step_size (0.01) push=start:duration:vx:vy (repeatable)
-Angles in rad. `plan` prints the candidates and the choice as JSON; `simulate` prints
-a JSON summary and, with --csv, writes the sampled trajectory.";
-
-/// What the arguments set; the gains stay apart until the controller is known.
-struct Settings {
-    scenario: Scenario,
-    controller: ControllerKind,
-    gains: GainSet,
-    stop_time: f64,
-    csv: Option<String>,
+/// A descriptor table and where its struct lives in the scenario.
+struct Group {
+    /// The FMU whose parameters these are ("regulator" or "plant"), or "run".
+    scope: &'static str,
+    names: fn() -> Vec<Parameter>,
+    apply: fn(&mut Scenario, &str, &str) -> Option<Result<(), posereg::Error>>,
 }
 
-fn number(name: &str, text: &str) -> Result<f64, String> {
-    text.parse().map_err(|_| format!("{name} = '{text}' is not a number"))
+fn find<S>(table: &'static [Param<S>], name: &str) -> Option<&'static Param<S>> {
+    table.iter().find(|p| p.parameter.name() == name)
 }
 
-fn integer(name: &str, text: &str) -> Result<i32, String> {
-    text.parse().map_err(|_| format!("{name} = '{text}' is not an integer"))
+macro_rules! group {
+    ($scope:literal, $table:expr, |$s:ident| $part:expr) => {
+        Group {
+            scope: $scope,
+            names: || $table.iter().map(|p| p.parameter).collect(),
+            apply: |$s, name, text| find($table, name).map(|p| p.parse($part, text)),
+        }
+    };
+}
+
+const GROUPS: [Group; 4] = [
+    group!("regulator", REGULATOR, |s| &mut s.config),
+    group!("plant", START_POSE, |s| &mut s.start),
+    group!("plant", PLANT, |s| &mut s.plant),
+    group!("run", RUN, |s| s),
+];
+
+fn usage() -> String {
+    let list = |scope: &str| {
+        let names: Vec<&str> =
+            GROUPS.iter().filter(|g| g.scope == scope).flat_map(|g| (g.names)()).map(Parameter::name).collect();
+        names.join(" ")
+    };
+    format!(
+        "usage: posereg (plan | simulate | parameters) [name=value ...] [--csv FILE]
+
+PoseRegulator parameters: {}
+Unicycle parameters: {}
+Run: {} push=start:duration:vx:vy (repeatable)
+A name both FMUs have (v_max, omega_max) sets both; regulator.NAME or plant.NAME sets one.
+Angles in rad; enumerations by code. `plan` prints the candidates and the choice as JSON;
+`simulate` prints a JSON summary and, with --csv, writes the sampled trajectory;
+`parameters` prints every parameter with its unit, rule and default as JSON.",
+        list("regulator"),
+        list("plant"),
+        list("run")
+    )
 }
 
 fn push(text: &str) -> Result<Push, String> {
-    let parts: Vec<f64> = text.split(':').map(|p| number("push", p)).collect::<Result<_, _>>()?;
+    let parts: Vec<f64> = text
+        .split(':')
+        .map(|p| p.trim().parse().map_err(|_| format!("push = '{text}': '{p}' is not a number")))
+        .collect::<Result<_, _>>()?;
     let [start, duration, vx, vy] = parts[..] else {
         return Err(format!("push = '{text}' must be start:duration:vx:vy"));
     };
     Ok(Push { start, duration, velocity: Vec2::new(vx, vy) })
 }
 
-/// v_max / omega_max: both FMUs have them; a `regulator.` or `plant.` prefix picks one.
-fn apply_limit(sc: &mut Scenario, name: &str, text: &str) -> Result<(), String> {
-    let (scope, limit) = name.split_once('.').unwrap_or(("", name));
-    let parameter = match limit {
-        "v_max" => Parameter::VMax,
-        "omega_max" => Parameter::OmegaMax,
-        _ => return Err(format!("unknown parameter '{name}'\n\n{USAGE}")),
-    };
-    let value = parameter.limit(number(name, text)?).map_err(|e| e.to_string())?;
-    let (planner, plant) = match parameter {
-        Parameter::VMax => (&mut sc.config.planner.v_max, &mut sc.plant.v_max),
-        _ => (&mut sc.config.planner.omega_max, &mut sc.plant.omega_max),
-    };
-    match scope {
-        "" => (*planner, *plant) = (value, value),
-        "regulator" => *planner = value,
-        "plant" => *plant = value,
-        _ => return Err(format!("unknown parameter '{name}'\n\n{USAGE}")),
+/// Sets `name` (optionally `regulator.` or `plant.` scoped) in every group that has it.
+fn apply(scenario: &mut Scenario, name: &str, text: &str) -> Result<(), String> {
+    if name == "push" {
+        scenario.pushes.push(push(text)?);
+        return Ok(());
     }
-    Ok(())
+    let (scope, bare) = match name.split_once('.') {
+        Some((scope @ ("regulator" | "plant"), bare)) => (Some(scope), bare),
+        _ => (None, name),
+    };
+    let mut found = false;
+    for group in GROUPS.iter().filter(|g| scope.is_none_or(|s| s == g.scope)) {
+        if let Some(result) = (group.apply)(scenario, bare, text) {
+            result.map_err(|e| e.to_string())?;
+            found = true;
+        }
+    }
+    found.then_some(()).ok_or_else(|| format!("unknown parameter '{name}'\n\n{}", usage()))
 }
 
-fn apply(s: &mut Settings, name: &str, text: &str) -> Result<(), String> {
-    let sc = &mut s.scenario;
-    let code = |text: &str| integer(name, text);
-    let err = |e: Error| e.to_string();
-    let x = || number(name, text);
-    match name {
-        "controller" => s.controller = ControllerKind::from_code(code(text)?).map_err(err)?,
-        "kp" => s.gains.kp = x()?,
-        "ki" => s.gains.ki = x()?,
-        "k1" => s.gains.k1 = x()?,
-        "k2" => s.gains.k2 = x()?,
-        "l" => sc.config.l = x()?,
-        "tau" => sc.config.tau = x()?,
-        "x_goal" => sc.goal.x = x()?,
-        "y_goal" => sc.goal.y = x()?,
-        "theta_goal" => sc.goal.theta = x()?,
-        "direction_mode" => sc.config.planner.direction_mode = DirectionMode::from_code(code(text)?).map_err(err)?,
-        "target" => sc.config.planner.target = Target::from_code(code(text)?).map_err(err)?,
-        "time_law" => sc.config.planner.time_law = TimeLaw::from_code(code(text)?).map_err(err)?,
-        "phi_step" => sc.config.planner.phi_step = x()?,
-        "lookahead" => sc.config.planner.lookahead = x()?,
-        "length_factor" => sc.config.planner.length_factor = x()?,
-        "x0" => sc.start.x = x()?,
-        "y0" => sc.start.y = x()?,
-        "theta0" => sc.start.theta = x()?,
-        "d1" => sc.plant.d1.offset = x()?,
-        "d2" => sc.plant.d2.offset = x()?,
-        "d1_amp" => sc.plant.d1.amplitude = x()?,
-        "d1_freq" => sc.plant.d1.frequency = x()?,
-        "d2_amp" => sc.plant.d2.amplitude = x()?,
-        "d2_freq" => sc.plant.d2.frequency = x()?,
-        "start_time" => sc.t0 = x()?,
-        "stop_time" => s.stop_time = x()?,
-        "step_size" => sc.step = x()?,
-        "push" => sc.pushes.push(push(text)?),
-        _ => apply_limit(sc, name, text)?,
-    }
-    Ok(())
-}
-
-fn parse(args: &[String]) -> Result<(String, Settings), String> {
-    let (command, rest) = args.split_first().ok_or(USAGE)?;
-    let scenario = Scenario::default();
-    let mut s = Settings {
-        stop_time: scenario.t0 + scenario.duration,
-        scenario,
-        controller: ControllerKind::Pic,
-        gains: GainSet::PAPER,
-        csv: None,
-    };
+fn parse(args: &[String]) -> Result<(String, Scenario, Option<String>), String> {
+    let (command, rest) = args.split_first().ok_or_else(usage)?;
+    let mut scenario = Scenario::default();
+    let mut csv = None;
     let mut rest = rest.iter();
     while let Some(arg) = rest.next() {
         if arg == "--csv" {
-            s.csv = Some(rest.next().ok_or("--csv needs a file name")?.clone());
+            csv = Some(rest.next().ok_or("--csv needs a file name")?.clone());
         } else if arg == "--help" || arg == "-h" {
-            return Err(USAGE.into());
+            return Err(usage());
         } else {
-            let (name, value) = arg.split_once('=').ok_or_else(|| format!("'{arg}' is not name=value\n\n{USAGE}"))?;
-            apply(&mut s, name, value)?;
+            let (name, value) = arg.split_once('=').ok_or_else(|| format!("'{arg}' is not name=value\n\n{}", usage()))?;
+            apply(&mut scenario, name, value)?;
         }
     }
-    s.scenario.config.gains = s.gains.select(s.controller);
-    s.scenario.duration = s.stop_time - s.scenario.t0;
-    Ok((command.clone(), s))
+    Ok((command.clone(), scenario, csv))
 }
 
 fn chosen_json(plan: &Plan) -> Value {
-    let chosen = plan.chosen();
-    json!({"index": plan.selected, "family": chosen.family.name(), "family_code": chosen.family.code(),
-           "phi": plan.phi, "direction": plan.direction, "path_length": plan.length,
+    let chosen = &plan.chosen;
+    json!({"index": plan.selected, "family": chosen.spec.family.label(), "family_code": chosen.spec.family.code(),
+           "phi": chosen.start_angle(), "direction": chosen.spec.pass, "path_length": chosen.length,
            "slope_error": chosen.slope_error, "goal_of_controlled_point": plan.reference.goal})
 }
 
@@ -145,20 +122,64 @@ fn plan_json(plan: &Plan) -> Value {
         .candidates
         .iter()
         .map(|c| {
-            let verdict = match c.verdict {
-                Verdict::Singular(why) => format!("singular: {}", why.describe()),
-                Verdict::WrongDirection => "wrong direction".into(),
-                Verdict::TooLong => "too long".into(),
-                Verdict::Admissible => "admissible".into(),
+            let spec = c.spec();
+            let (verdict, length, slope_error) = match c {
+                Candidate::Singular { why, .. } => (format!("singular: {}", why.describe()), None, None),
+                Candidate::Assessed(a) => {
+                    let verdict = match a.verdict {
+                        Verdict::WrongDirection => "wrong direction",
+                        Verdict::TooLong => "too long",
+                        Verdict::Admissible => "admissible",
+                    };
+                    (verdict.to_string(), Some(a.length), Some(a.slope_error))
+                }
             };
-            json!({"family": c.family.name(), "phi": c.phi, "pass": c.pass, "verdict": verdict,
-                   "length": c.length, "slope_error": c.slope_error})
+            json!({"family": spec.family.label(), "phi": spec.phi, "pass": spec.pass, "verdict": verdict,
+                   "length": length, "slope_error": slope_error})
         })
         .collect();
-    json!({
-        "chosen": chosen_json(plan),
-        "candidates": candidates,
-    })
+    json!({"chosen": chosen_json(plan), "candidates": candidates})
+}
+
+/// Every parameter of the FMUs and the run, as the descriptors define them, with the
+/// defaults (the FMUs' start values).
+fn parameters_json() -> Value {
+    let defaults = Scenario::default();
+    let entry = |scope: &str, p: Parameter, default: Value| {
+        let mut v = json!({"scope": scope, "name": p.name(), "description": p.description(), "default": default});
+        match p.kind() {
+            Kind::Real { unit, display_unit, rule } => {
+                let (min, max) = rule.bounds();
+                v["type"] = "Real".into();
+                v["unit"] = json!((!unit.is_empty()).then_some(unit));
+                v["display_unit"] = json!(display_unit);
+                v["min"] = json!(min);
+                v["max"] = json!(max);
+                v["open_interval"] = json!(rule.open_interval());
+            }
+            Kind::Choice { choices } => {
+                v["type"] = "Integer".into();
+                v["choices"] = json!(choices);
+            }
+        }
+        v
+    };
+    fn table<S>(scope: &str, t: &[Param<S>], s: &S, entry: &dyn Fn(&str, Parameter, Value) -> Value) -> Vec<Value> {
+        t.iter()
+            .map(|p| {
+                let default = match p.access {
+                    posereg::parameters::Access::Real { get, .. } => json!(get(s)),
+                    posereg::parameters::Access::Choice { get, .. } => json!(get(s)),
+                };
+                entry(scope, p.parameter, default)
+            })
+            .collect()
+    }
+    let mut all = table("regulator", REGULATOR, &defaults.config, &entry);
+    all.extend(table("plant", START_POSE, &defaults.start, &entry));
+    all.extend(table("plant", PLANT, &defaults.plant, &entry));
+    all.extend(table("run", RUN, &defaults, &entry));
+    Value::Array(all)
 }
 
 fn write_csv(path: &str, outcome: &Outcome) -> Result<(), String> {
@@ -185,24 +206,23 @@ fn write_csv(path: &str, outcome: &Outcome) -> Result<(), String> {
 }
 
 fn execute(args: &[String]) -> Result<Value, String> {
-    let (command, s) = parse(args)?;
-    let sc = &s.scenario;
+    let (command, scenario, csv) = parse(args)?;
     match command.as_str() {
         "plan" => {
-            let (_, plan) = Regulator::new(&sc.config, sc.start, sc.goal, sc.t0).map_err(|e| e.to_string())?;
+            let plan = plan(scenario.start, &scenario.config, scenario.start_time).map_err(|e| e.to_string())?;
             Ok(plan_json(&plan))
         }
         "simulate" => {
-            let outcome = simulate(sc).map_err(|e| e.to_string())?;
-            if let Some(path) = &s.csv {
+            let outcome = simulate(&scenario).map_err(|e| e.to_string())?;
+            if let Some(path) = &csv {
                 write_csv(path, &outcome)?;
             }
-            let last = outcome.trajectory.last().expect("a run has samples");
-            Ok(
-                json!({"summary": outcome.summary, "final_time": last.t, "final_pose": last.pose, "plan": chosen_json(&outcome.plan)}),
-            )
+            let last = outcome.trajectory.last().ok_or("the run has no samples")?;
+            Ok(json!({"summary": outcome.summary, "final_time": last.t, "final_pose": last.pose,
+                      "plan": chosen_json(&outcome.plan)}))
         }
-        _ => Err(USAGE.into()),
+        "parameters" => Ok(parameters_json()),
+        _ => Err(usage()),
     }
 }
 

@@ -5,9 +5,6 @@
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 
-mod units;
-pub use units::{has_display_unit, unit_definitions, UnknownUnit};
-
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(rename = "fmiModelDescription")]
 pub struct ModelDescription {
@@ -63,26 +60,6 @@ pub struct CoSimulation {
     pub can_serialize_fmu_state: bool,
     #[serde(rename = "@providesDirectionalDerivative")]
     pub provides_directional_derivative: bool,
-}
-
-impl CoSimulation {
-    /// What the export layer provides: variable steps, FMU state with serialization,
-    /// no interpolation, no output derivatives, no directional derivatives.
-    pub fn new(model_identifier: &str) -> Self {
-        CoSimulation {
-            model_identifier: model_identifier.to_string(),
-            needs_execution_tool: false,
-            can_handle_variable_communication_step_size: true,
-            can_interpolate_inputs: false,
-            max_output_derivative_order: 0,
-            can_run_asynchronuously: false,
-            can_be_instantiated_only_once_per_process: false,
-            can_not_use_memory_management_functions: true,
-            can_get_and_set_fmu_state: true,
-            can_serialize_fmu_state: true,
-            provides_directional_derivative: false,
-        }
-    }
 }
 
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
@@ -271,22 +248,6 @@ pub struct Unknown {
 fn space_separated<S: serde::Serializer>(deps: &Option<Vec<usize>>, s: S) -> Result<S::Ok, S::Error> {
     let list: Vec<String> = deps.iter().flatten().map(|d| d.to_string()).collect();
     s.serialize_str(&list.join(" "))
-}
-
-/// The standard log categories of FMI 2.0 (section 2.2.4).
-pub fn standard_log_categories() -> LogCategories {
-    let c = |name: &str, description: &str| Category { name: name.into(), description: description.into() };
-    LogCategories {
-        categories: vec![
-            c("logEvents", "Log events: initialization, planning, state changes"),
-            c("logStatusWarning", "Log messages with status fmi2Warning"),
-            c("logStatusDiscard", "Log messages with status fmi2Discard"),
-            c("logStatusError", "Log messages with status fmi2Error"),
-            c("logStatusFatal", "Log messages with status fmi2Fatal"),
-            c("logStatusPending", "Log messages with status fmi2Pending"),
-            c("logAll", "Log all messages"),
-        ],
-    }
 }
 
 impl ModelDescription {

@@ -1,7 +1,8 @@
 //! Project commands:
 //! - `cargo xtask fmu`: release libraries packed into target/fmu/PoseRegulator.fmu and Unicycle.fmu;
 //! - `cargo xtask demo`: the FMUs, the Python venv, then the default closed loop through the packed FMUs;
-//! - `cargo xtask test`: every Rust test, the FMUs, the venv, every Python test.
+//! - `cargo xtask test`: every Rust test, the FMUs, the venv, every Python test;
+//! - `cargo xtask results`: the README's results table, regenerated from fresh runs.
 
 use std::fs;
 use std::io::Write;
@@ -9,11 +10,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 use std::time::Instant;
 
-/// (modelIdentifier, crate, library file stem, description binary)
-const MODELS: [(&str, &str, &str, &str); 2] = [
-    ("PoseRegulator", "pose-regulator-fmu", "pose_regulator_fmu", "pose-regulator-description"),
-    ("Unicycle", "unicycle-fmu", "unicycle_fmu", "unicycle-description"),
-];
+/// The model crates: each is packed into the FMU its model description names.
+const MODELS: [&str; 2] = ["pose-regulator-fmu", "unicycle-fmu"];
 
 type Result<T = ()> = std::result::Result<T, String>;
 
@@ -31,26 +29,41 @@ fn run(cmd: &mut Command) -> Result {
     status.success().then_some(()).ok_or_else(|| format!("{cmd:?} failed: {status}"))
 }
 
-fn output(cmd: &mut Command) -> Result<String> {
-    let out = cmd.output().map_err(|e| format!("cannot run {cmd:?}: {e}"))?;
-    if !out.status.success() {
-        return Err(format!("{cmd:?} failed: {}", String::from_utf8_lossy(&out.stderr)));
-    }
-    String::from_utf8(out.stdout).map_err(|e| e.to_string())
-}
-
 fn cargo() -> Command {
     let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
     c.current_dir(root());
     c
 }
 
-/// Builds the release libraries and packs each FMU from its library and the XML its
-/// description binary writes.
+/// The model description a built model library returns from `fmu_model_description`.
+fn description(library: &Path) -> Result<String> {
+    let fail = |e: libloading::Error| format!("{}: {e}", library.display());
+    // SAFETY: the library is one of ours, built just now; loading it runs no
+    // initialisers, and the symbol has the signature `export_fmi2!` gives it.
+    unsafe {
+        let lib = libloading::Library::new(library).map_err(fail)?;
+        let describe: libloading::Symbol<unsafe extern "C" fn() -> *const std::ffi::c_char> =
+            lib.get(b"fmu_model_description").map_err(fail)?;
+        let xml = describe();
+        if xml.is_null() {
+            return Err(format!("{}: the model's variable table is inconsistent", library.display()));
+        }
+        Ok(std::ffi::CStr::from_ptr(xml).to_string_lossy().into_owned())
+    }
+}
+
+/// The modelIdentifier attribute of a model description.
+fn model_identifier(xml: &str) -> Result<&str> {
+    let (_, rest) = xml.split_once("modelIdentifier=\"").ok_or("the description has no modelIdentifier")?;
+    rest.split('"').next().ok_or_else(|| "unterminated modelIdentifier".to_string())
+}
+
+/// Builds the release libraries and packs each FMU from its library and the XML the
+/// library itself returns.
 fn fmu() -> Result<Vec<PathBuf>> {
     let mut build = cargo();
     build.args(["build", "--release"]);
-    for (_, krate, _, _) in MODELS {
+    for krate in MODELS {
         build.args(["-p", krate]);
     }
     run(&mut build)?;
@@ -58,9 +71,11 @@ fn fmu() -> Result<Vec<PathBuf>> {
     let out_dir = target_dir().join("fmu");
     fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
     let mut written = Vec::new();
-    for (id, _, stem, describe) in MODELS {
-        let xml = output(&mut Command::new(release.join(describe)))?;
-        let library = fs::read(release.join(format!("lib{stem}.so"))).map_err(|e| format!("{stem}: {e}"))?;
+    for krate in MODELS {
+        let library_path = release.join(format!("lib{}.so", krate.replace('-', "_")));
+        let xml = description(&library_path)?;
+        let id = model_identifier(&xml)?;
+        let library = fs::read(&library_path).map_err(|e| format!("{}: {e}", library_path.display()))?;
         let path = out_dir.join(format!("{id}.fmu"));
         pack(&path, &xml, id, &library)?;
         println!("wrote {}", path.display());
@@ -123,13 +138,27 @@ fn test() -> Result {
     Ok(())
 }
 
+/// Rewrites the README's results table from fresh runs of the paper's scenarios.
+fn results() -> Result {
+    let path = root().join("README.md");
+    let readme = fs::read_to_string(&path).map_err(|e| e.to_string())?;
+    let (begin, end) = (posereg::paper::RESULTS_BEGIN, posereg::paper::RESULTS_END);
+    let (head, rest) = readme.split_once(begin).ok_or("README.md has no results marker")?;
+    let (_, tail) = rest.split_once(end).ok_or("README.md has no end-of-results marker")?;
+    let table = posereg::paper::results_table().map_err(|e| e.to_string())?;
+    fs::write(&path, format!("{head}{begin}\n{table}{end}{tail}")).map_err(|e| e.to_string())?;
+    print!("{table}");
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("fmu") => fmu().map(|_| ()),
         Some("demo") => demo(),
         Some("test") => test(),
-        _ => Err("usage: cargo xtask (fmu | demo | test)".to_string()),
+        Some("results") => results(),
+        _ => Err("usage: cargo xtask (fmu | demo | test | results)".to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

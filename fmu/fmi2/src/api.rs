@@ -1,23 +1,30 @@
 //! The FMI 2.0 functions, generic over the model. Each turns raw pointers into checked
-//! Rust values and runs inside `catch_unwind`: a panic becomes fmi2Fatal and leaves the
-//! instance unusable; an error is logged, returns fmi2Error and puts the instance in the
-//! Error state, as FMI 2.0 section 2.1.3 prescribes.
+//! Rust values, checks the call against the state table (`states`) and runs inside
+//! `catch_unwind`: a panic becomes fmi2Fatal and leaves the instance unusable; an error
+//! is logged, returns fmi2Error and puts the instance in the Error state, as FMI 2.0
+//! section 2.1.3 prescribes.
 //!
 //! # Safety
 //! Every function here is `unsafe`: the caller (an FMI importer) passes a component
-//! from `instantiate::<M>` with the same `M`, and arrays at least as long as it says.
+//! from `instantiate::<M>` with the same `M`, not yet freed, and arrays at least as long
+//! as it says.
 
 #![allow(non_upper_case_globals)]
 // The safety contract, the same for every function, is stated once above.
 #![allow(clippy::missing_safety_doc)]
 
+use crate::definition::Definition;
 use crate::ffi::*;
 use crate::instance::{Category, Instance, Outcome, Snapshot, State};
-use crate::{variables, Model};
+use crate::states::Function;
+use crate::{Model, Severity};
 use std::any::Any;
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
+
+/// The model's definition, built on first use (`export_fmi2!` keeps it in a `OnceLock`).
+pub type DefinitionFn<M> = fn() -> &'static Result<Definition<M>, String>;
 
 fn panic_text(payload: &(dyn Any + Send)) -> String {
     payload
@@ -27,27 +34,36 @@ fn panic_text(payload: &(dyn Any + Send)) -> String {
         .unwrap_or_else(|| "unknown panic".into())
 }
 
-/// Runs `f` on the instance behind `c`, containing panics and recording errors.
-unsafe fn call<M: Model>(c: fmi2Component, function: &str, f: impl FnOnce(&mut Instance<M>) -> Outcome) -> fmi2Status {
-    if c.is_null() {
-        return fmi2Error;
-    }
-    let instance = &mut *(c as *mut Instance<M>);
+/// Runs `f` on the instance behind `c` if the state table allows `function`,
+/// containing panics and recording failures.
+unsafe fn call<M: Model>(c: fmi2Component, function: Function, f: impl FnOnce(&mut Instance<M>) -> Outcome) -> fmi2Status {
+    // SAFETY: a non-null component is an instance of this model (the safety contract).
+    let Some(instance) = (unsafe { (c as *mut Instance<M>).as_mut() }) else { return fmi2Error };
+    let name = function.name();
     if instance.now.state == State::Fatal {
-        instance
-            .emit(Category::Fatal, &format!("{function}: the instance is unusable after an internal error; free it"));
+        instance.emit(Category::Fatal, format_args!("{name}: the instance is unusable after a fatal error; free it"));
         return fmi2Fatal;
     }
-    match catch_unwind(AssertUnwindSafe(|| f(&mut *instance))) {
+    let outcome = if function.allowed_in(instance.now.state) {
+        catch_unwind(AssertUnwindSafe(|| f(&mut *instance)))
+    } else {
+        Ok(Err(format!("illegal call sequence: not allowed in state {:?}", instance.now.state).into()))
+    };
+    match outcome {
         Ok(Ok(status)) => status,
-        Ok(Err(message)) => {
-            instance.now.state = State::Error;
-            instance.emit(Category::Error, &format!("{function}: {message}"));
-            fmi2Error
+        Ok(Err(refusal)) => {
+            let (category, state, status) = match refusal.severity {
+                Severity::Discard => (Category::Discard, instance.now.state, fmi2Discard),
+                Severity::Error => (Category::Error, State::Error, fmi2Error),
+                Severity::Fatal => (Category::Fatal, State::Fatal, fmi2Fatal),
+            };
+            instance.now.state = state;
+            instance.emit(category, format_args!("{name}: {}", refusal.message));
+            status
         }
         Err(payload) => {
             instance.now.state = State::Fatal;
-            instance.emit(Category::Fatal, &format!("{function}: internal error: {}", panic_text(&*payload)));
+            instance.emit(Category::Fatal, format_args!("{name}: internal error: {}", panic_text(&*payload)));
             fmi2Fatal
         }
     }
@@ -58,7 +74,8 @@ unsafe fn slice<'a, T>(p: *const T, n: usize) -> Result<&'a [T], String> {
     match (n, p.is_null()) {
         (0, _) => Ok(&[]),
         (_, true) => Err(format!("an array of {n} elements is a null pointer")),
-        _ => Ok(std::slice::from_raw_parts(p, n)),
+        // SAFETY: non-null and, by the safety contract, n elements long.
+        _ => Ok(unsafe { std::slice::from_raw_parts(p, n) }),
     }
 }
 
@@ -66,17 +83,27 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Result<&'a mut [T], String> {
     match (n, p.is_null()) {
         (0, _) => Ok(&mut []),
         (_, true) => Err(format!("an array of {n} elements is a null pointer")),
-        _ => Ok(std::slice::from_raw_parts_mut(p, n)),
+        // SAFETY: non-null and, by the safety contract, n writable elements long.
+        _ => Ok(unsafe { std::slice::from_raw_parts_mut(p, n) }),
     }
 }
 
+/// A C string as UTF-8; `None` if null or not UTF-8.
 unsafe fn text<'a>(s: fmi2String) -> Option<&'a str> {
-    (!s.is_null()).then(|| CStr::from_ptr(s).to_str().ok()).flatten()
+    // SAFETY: a non-null fmi2String is NUL-terminated (the safety contract).
+    (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }.to_str().ok()).flatten()
 }
 
 /// Non-null out-pointer.
 unsafe fn out<'a, T>(p: *mut T) -> Result<&'a mut T, String> {
-    p.as_mut().ok_or_else(|| "the result pointer is null".to_string())
+    // SAFETY: a non-null out-pointer points to writable memory (the safety contract).
+    unsafe { p.as_mut() }.ok_or_else(|| "the result pointer is null".to_string())
+}
+
+/// An FMU state handed out by `store`.
+unsafe fn snapshot<'a, M: Model>(state: fmi2FMUstate) -> Result<&'a Snapshot<M>, String> {
+    // SAFETY: a non-null FMU state comes from `store` for this model (the safety contract).
+    unsafe { (state as *const Snapshot<M>).as_ref() }.ok_or_else(|| "the FMU state is null".to_string())
 }
 
 pub fn types_platform() -> *const c_char {
@@ -87,16 +114,28 @@ pub fn version() -> *const c_char {
     c"2.0".as_ptr()
 }
 
+/// The model description XML as a C string, or null if the table is inconsistent.
+pub fn description_xml<M: Model>(definition: DefinitionFn<M>) -> *const c_char {
+    match catch_unwind(definition) {
+        Ok(Ok(d)) => d.xml.as_ptr(),
+        _ => ptr::null(),
+    }
+}
+
 /// A message to the importer before any instance exists.
 unsafe fn early_log(functions: *const fmi2CallbackFunctions, name: fmi2String, message: &str) {
-    let Some(f) = functions.as_ref() else { return };
+    // SAFETY: a non-null callback table is readable (the safety contract).
+    let Some(f) = (unsafe { functions.as_ref() }) else { return };
     let Some(logger) = f.logger else { return };
     let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
     let name = if name.is_null() { c"".as_ptr() } else { name };
-    logger(f.componentEnvironment, name, fmi2Error, c"logStatusError".as_ptr(), c"%s".as_ptr(), text.as_ptr());
+    // SAFETY: the importer's logger with its environment, "%s" and one C string argument.
+    unsafe { logger(f.componentEnvironment, name, fmi2Error, c"logStatusError".as_ptr(), c"%s".as_ptr(), text.as_ptr()) };
 }
 
+#[allow(clippy::too_many_arguments)]
 pub unsafe fn instantiate<M: Model>(
+    definition: DefinitionFn<M>,
     name: fmi2String,
     fmu_type: fmi2Type,
     guid: fmi2String,
@@ -106,12 +145,14 @@ pub unsafe fn instantiate<M: Model>(
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
     let made = catch_unwind(|| -> Result<Box<Instance<M>>, String> {
-        let instance_name = text(name).filter(|n| !n.is_empty()).ok_or("the instance name is missing")?;
+        // SAFETY: name and guid are null or C strings (the safety contract).
+        let (instance_name, given) = unsafe { (text(name), text(guid)) };
+        let instance_name = instance_name.filter(|n| !n.is_empty()).ok_or("the instance name is missing")?;
         if fmu_type != fmi2CoSimulation {
             return Err(format!("{}: this FMU supports co-simulation only (fmuType {fmu_type})", M::NAME));
         }
-        let own = variables::model_description::<M>()?.guid;
-        let given = text(guid).unwrap_or("");
+        let definition = definition().as_ref().map_err(|e| format!("{}: inconsistent variable table: {e}", M::NAME))?;
+        let (given, own) = (given.unwrap_or(""), definition.guid());
         if given != own {
             return Err(format!(
                 "GUID mismatch: the importer expects {given} but this binary of {} is {own}; \
@@ -119,26 +160,25 @@ pub unsafe fn instantiate<M: Model>(
                 M::NAME
             ));
         }
-        let callbacks = functions.as_ref().copied().ok_or("the callback functions are missing")?;
+        // SAFETY: a non-null callback table is readable (the safety contract).
+        let callbacks = unsafe { functions.as_ref() }.copied().ok_or("the callback functions are missing")?;
         let name = CString::new(instance_name).map_err(|e| e.to_string())?;
-        Ok(Box::new(Instance::new(name, callbacks, logging_on != fmi2False, own)))
+        Ok(Box::new(Instance::new(name, callbacks, logging_on != fmi2False, definition)))
     });
-    match made {
-        Ok(Ok(instance)) => Box::into_raw(instance) as fmi2Component,
-        Ok(Err(message)) => {
-            early_log(functions, name, &format!("fmi2Instantiate: {message}"));
-            ptr::null_mut()
-        }
-        Err(payload) => {
-            early_log(functions, name, &format!("fmi2Instantiate: internal error: {}", panic_text(&*payload)));
-            ptr::null_mut()
-        }
-    }
+    let failure = match made {
+        Ok(Ok(instance)) => return Box::into_raw(instance) as fmi2Component,
+        Ok(Err(message)) => message,
+        Err(payload) => format!("internal error: {}", panic_text(&*payload)),
+    };
+    // SAFETY: as above.
+    unsafe { early_log(functions, name, &format!("fmi2Instantiate: {failure}")) };
+    ptr::null_mut()
 }
 
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     if !c.is_null() {
-        let _ = catch_unwind(|| drop(Box::from_raw(c as *mut Instance<M>)));
+        // SAFETY: the component came from `instantiate::<M>`'s Box and is freed once.
+        let _ = catch_unwind(|| drop(unsafe { Box::from_raw(c as *mut Instance<M>) }));
     }
 }
 
@@ -148,13 +188,16 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SetDebugLogging", |i| {
-        let names = slice(categories, n)?
-            .iter()
-            .map(|&s| text(s).ok_or_else(|| "a category name is null or not UTF-8".to_string()))
-            .collect::<Result<Vec<_>, _>>()?;
-        i.set_debug_logging(on != fmi2False, &names)
-    })
+    // SAFETY: the safety contract covers c and the n category names.
+    unsafe {
+        call::<M>(c, Function::SetDebugLogging, |i| {
+            let names = slice(categories, n)?
+                .iter()
+                .map(|&s| text(s).ok_or_else(|| "a category name is null or not UTF-8".to_string()))
+                .collect::<Result<Vec<_>, _>>()?;
+            i.set_debug_logging(on != fmi2False, &names)
+        })
+    }
 }
 
 pub unsafe fn setup_experiment<M: Model>(
@@ -165,32 +208,34 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_defined: fmi2Boolean,
     stop: fmi2Real,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SetupExperiment", |i| i.setup_experiment(start, (stop_defined != fmi2False).then_some(stop)))
+    let stop = (stop_defined != fmi2False).then_some(stop);
+    // SAFETY: the safety contract covers c.
+    unsafe { call::<M>(c, Function::SetupExperiment, |i| i.setup_experiment(start, stop)) }
 }
 
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, "fmi2EnterInitializationMode", |i| i.enter_initialization())
+    // SAFETY: the safety contract covers c.
+    unsafe { call::<M>(c, Function::EnterInitializationMode, |i| i.enter_initialization()) }
 }
 
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, "fmi2ExitInitializationMode", |i| i.exit_initialization())
+    // SAFETY: the safety contract covers c.
+    unsafe { call::<M>(c, Function::ExitInitializationMode, |i| i.exit_initialization()) }
 }
 
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, "fmi2Terminate", |i| i.terminate())
+    // SAFETY: the safety contract covers c.
+    unsafe { call::<M>(c, Function::Terminate, |i| i.terminate()) }
 }
 
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, "fmi2Reset", |i| i.reset())
+    // SAFETY: the safety contract covers c.
+    unsafe { call::<M>(c, Function::Reset, |i| i.reset()) }
 }
 
-pub unsafe fn get_real<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    n: usize,
-    v: *mut fmi2Real,
-) -> fmi2Status {
-    call::<M>(c, "fmi2GetReal", |i| i.get_real(slice(vr, n)?, slice_mut(v, n)?))
+pub unsafe fn get_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Real) -> fmi2Status {
+    // SAFETY: the safety contract covers c and both arrays of n elements.
+    unsafe { call::<M>(c, Function::GetReal, |i| i.get_real(slice(vr, n)?, slice_mut(v, n)?)) }
 }
 
 pub unsafe fn get_integer<M: Model>(
@@ -199,7 +244,8 @@ pub unsafe fn get_integer<M: Model>(
     n: usize,
     v: *mut fmi2Integer,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetInteger", |i| i.get_integer(slice(vr, n)?, slice_mut(v, n)?))
+    // SAFETY: the safety contract covers c and both arrays of n elements.
+    unsafe { call::<M>(c, Function::GetInteger, |i| i.get_integer(slice(vr, n)?, slice_mut(v, n)?)) }
 }
 
 pub unsafe fn get_boolean<M: Model>(
@@ -208,7 +254,8 @@ pub unsafe fn get_boolean<M: Model>(
     n: usize,
     _v: *mut fmi2Boolean,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetBoolean", |i| i.no_variables_of("Boolean", slice(vr, n)?, true))
+    // SAFETY: the safety contract covers c and the n value references.
+    unsafe { call::<M>(c, Function::GetBoolean, |i| i.no_variables_of("Boolean", slice(vr, n)?)) }
 }
 
 pub unsafe fn get_string<M: Model>(
@@ -217,7 +264,8 @@ pub unsafe fn get_string<M: Model>(
     n: usize,
     _v: *mut fmi2String,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2GetString", |i| i.no_variables_of("String", slice(vr, n)?, true))
+    // SAFETY: the safety contract covers c and the n value references.
+    unsafe { call::<M>(c, Function::GetString, |i| i.no_variables_of("String", slice(vr, n)?)) }
 }
 
 pub unsafe fn set_real<M: Model>(
@@ -226,7 +274,8 @@ pub unsafe fn set_real<M: Model>(
     n: usize,
     v: *const fmi2Real,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SetReal", |i| i.set_real(slice(vr, n)?, slice(v, n)?))
+    // SAFETY: the safety contract covers c and both arrays of n elements.
+    unsafe { call::<M>(c, Function::SetReal, |i| i.set_real(slice(vr, n)?, slice(v, n)?)) }
 }
 
 pub unsafe fn set_integer<M: Model>(
@@ -235,7 +284,8 @@ pub unsafe fn set_integer<M: Model>(
     n: usize,
     v: *const fmi2Integer,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SetInteger", |i| i.set_integer(slice(vr, n)?, slice(v, n)?))
+    // SAFETY: the safety contract covers c and both arrays of n elements.
+    unsafe { call::<M>(c, Function::SetInteger, |i| i.set_integer(slice(vr, n)?, slice(v, n)?)) }
 }
 
 pub unsafe fn set_boolean<M: Model>(
@@ -244,7 +294,8 @@ pub unsafe fn set_boolean<M: Model>(
     n: usize,
     _v: *const fmi2Boolean,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SetBoolean", |i| i.no_variables_of("Boolean", slice(vr, n)?, false))
+    // SAFETY: the safety contract covers c and the n value references.
+    unsafe { call::<M>(c, Function::SetBoolean, |i| i.no_variables_of("Boolean", slice(vr, n)?)) }
 }
 
 pub unsafe fn set_string<M: Model>(
@@ -253,56 +304,63 @@ pub unsafe fn set_string<M: Model>(
     n: usize,
     _v: *const fmi2String,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SetString", |i| i.no_variables_of("String", slice(vr, n)?, false))
+    // SAFETY: the safety contract covers c and the n value references.
+    unsafe { call::<M>(c, Function::SetString, |i| i.no_variables_of("String", slice(vr, n)?)) }
 }
 
 /// Puts a snapshot into the importer's slot: a state it passes back is overwritten in
 /// place (FMI 2.0 section 2.1.8), a null one gets a new allocation.
 unsafe fn store<M: Model>(slot: &mut fmi2FMUstate, snapshot: Snapshot<M>) {
-    match (*slot as *mut Snapshot<M>).as_mut() {
+    // SAFETY: a non-null slot holds a state `store` allocated for this model.
+    match unsafe { (*slot as *mut Snapshot<M>).as_mut() } {
         Some(existing) => *existing = snapshot,
         None => *slot = Box::into_raw(Box::new(snapshot)) as fmi2FMUstate,
     }
 }
 
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    call::<M>(c, "fmi2GetFMUstate", |i| {
-        i.require_any_but_fatal()?;
-        store(out(state)?, i.now.clone());
-        Ok(fmi2OK)
-    })
+    // SAFETY: the safety contract covers c and the state slot.
+    unsafe {
+        call::<M>(c, Function::GetFMUstate, |i| {
+            store(out(state)?, i.now.clone());
+            Ok(fmi2OK)
+        })
+    }
 }
 
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    call::<M>(c, "fmi2SetFMUstate", |i| {
-        i.require_any_but_fatal()?;
-        let saved = (state as *const Snapshot<M>).as_ref().ok_or("the FMU state is null")?;
-        i.now = saved.clone();
-        Ok(fmi2OK)
-    })
+    // SAFETY: the safety contract covers c and the state.
+    unsafe {
+        call::<M>(c, Function::SetFMUstate, |i| {
+            i.now = snapshot::<M>(state)?.clone();
+            Ok(fmi2OK)
+        })
+    }
 }
 
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    call::<M>(c, "fmi2FreeFMUstate", |_| {
-        let slot = out(state)?;
-        if !slot.is_null() {
-            drop(Box::from_raw(*slot as *mut Snapshot<M>));
-            *slot = ptr::null_mut();
-        }
-        Ok(fmi2OK)
-    })
+    // SAFETY: the safety contract covers c and the state slot.
+    unsafe {
+        call::<M>(c, Function::FreeFMUstate, |_| {
+            let slot = out(state)?;
+            if !slot.is_null() {
+                // SAFETY: a non-null state came from `store`'s Box and is freed once.
+                drop(Box::from_raw(*slot as *mut Snapshot<M>));
+                *slot = ptr::null_mut();
+            }
+            Ok(fmi2OK)
+        })
+    }
 }
 
-pub unsafe fn serialized_fmu_state_size<M: Model>(
-    c: fmi2Component,
-    state: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
-    call::<M>(c, "fmi2SerializedFMUstateSize", |i| {
-        let saved = (state as *const Snapshot<M>).as_ref().ok_or("the FMU state is null")?;
-        *out(size)? = i.serialize_state(saved)?.len();
-        Ok(fmi2OK)
-    })
+pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+    // SAFETY: the safety contract covers c, the state and the size pointer.
+    unsafe {
+        call::<M>(c, Function::SerializedFMUstateSize, |i| {
+            *out(size)? = i.serialize_state(snapshot::<M>(state)?)?.len();
+            Ok(fmi2OK)
+        })
+    }
 }
 
 pub unsafe fn serialize_fmu_state<M: Model>(
@@ -311,15 +369,17 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     bytes: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2SerializeFMUstate", |i| {
-        let saved = (state as *const Snapshot<M>).as_ref().ok_or("the FMU state is null")?;
-        let data = i.serialize_state(saved)?;
-        if data.len() != size {
-            return Err(format!("the buffer holds {size} bytes, the state needs {}", data.len()));
-        }
-        slice_mut(bytes as *mut u8, size)?.copy_from_slice(&data);
-        Ok(fmi2OK)
-    })
+    // SAFETY: the safety contract covers c, the state and the buffer of size bytes.
+    unsafe {
+        call::<M>(c, Function::SerializeFMUstate, |i| {
+            let data = i.serialize_state(snapshot::<M>(state)?)?;
+            if data.len() != size {
+                return Err(format!("the buffer holds {size} bytes, the state needs {}", data.len()).into());
+            }
+            slice_mut(bytes as *mut u8, size)?.copy_from_slice(&data);
+            Ok(fmi2OK)
+        })
+    }
 }
 
 pub unsafe fn deserialize_fmu_state<M: Model>(
@@ -328,33 +388,46 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    call::<M>(c, "fmi2DeSerializeFMUstate", |i| {
-        let snapshot = i.deserialize_state(slice(bytes as *const u8, size)?)?;
-        store(out(state)?, snapshot);
-        Ok(fmi2OK)
-    })
+    // SAFETY: the safety contract covers c, the buffer of size bytes and the state slot.
+    unsafe {
+        call::<M>(c, Function::DeSerializeFMUstate, |i| {
+            let snapshot = i.deserialize_state(slice(bytes as *const u8, size)?)?;
+            store(out(state)?, snapshot);
+            Ok(fmi2OK)
+        })
+    }
+}
+
+/// A function the model description says the FMU does not provide.
+unsafe fn not_provided<M: Model>(c: fmi2Component, function: Function, flag: &'static str) -> fmi2Status {
+    // SAFETY: the safety contract covers c.
+    unsafe { call::<M>(c, function, |_| Err(format!("not provided ({flag})").into())) }
 }
 
 pub unsafe fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, "fmi2GetDirectionalDerivative", |_| Err("not provided (providesDirectionalDerivative = false)".into()))
+    // SAFETY: the safety contract covers c.
+    unsafe { not_provided::<M>(c, Function::GetDirectionalDerivative, "providesDirectionalDerivative = false") }
 }
 
 pub unsafe fn set_real_input_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, "fmi2SetRealInputDerivatives", |_| Err("not provided (canInterpolateInputs = false)".into()))
+    // SAFETY: the safety contract covers c.
+    unsafe { not_provided::<M>(c, Function::SetRealInputDerivatives, "canInterpolateInputs = false") }
 }
 
 pub unsafe fn get_real_output_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, "fmi2GetRealOutputDerivatives", |_| Err("not provided (maxOutputDerivativeOrder = 0)".into()))
+    // SAFETY: the safety contract covers c.
+    unsafe { not_provided::<M>(c, Function::GetRealOutputDerivatives, "maxOutputDerivativeOrder = 0") }
 }
 
 pub unsafe fn do_step<M: Model>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_prior: fmi2Boolean) -> fmi2Status {
-    call::<M>(c, "fmi2DoStep", |i| i.do_step(t, h))
+    // SAFETY: the safety contract covers c.
+    unsafe { call::<M>(c, Function::DoStep, |i| i.do_step(t, h)) }
 }
 
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
-    call::<M>(c, "fmi2CancelStep", |i| {
-        Err(format!("illegal call sequence: no asynchronous step is running (state {:?})", i.now.state))
-    })
+    // the state table allows it in no state this layer reaches: no step is ever pending
+    // SAFETY: the safety contract covers c.
+    unsafe { call::<M>(c, Function::CancelStep, |_| Ok(fmi2OK)) }
 }
 
 /// Status queries: only the last successful time and the terminate flag are meaningful
@@ -362,28 +435,36 @@ pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
 /// `write` gets the instance's time and says whether it answered.
 pub unsafe fn get_status<M: Model>(
     c: fmi2Component,
-    function: &str,
+    function: Function,
     kind: fmi2StatusKind,
     write: impl FnOnce(f64) -> bool,
 ) -> fmi2Status {
-    call::<M>(c, function, |i| {
-        i.require(&[State::StepComplete, State::Terminated, State::Error])?;
-        Ok(if write(i.time()) {
-            fmi2OK
-        } else {
-            i.discard(&format!("{function}: status kind {kind} is not available (no asynchronous steps)"))
+    // SAFETY: the safety contract covers c.
+    unsafe {
+        call::<M>(c, function, |i| {
+            Ok(if write(i.time()) {
+                fmi2OK
+            } else {
+                i.discard(format_args!(
+                    "{}: status kind {kind} is not available (no asynchronous steps)",
+                    function.name()
+                ))
+            })
         })
-    })
+    }
 }
 
 pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
-    get_status::<M>(c, "fmi2GetRealStatus", kind, |time| match (kind, value.as_mut()) {
-        (fmi2LastSuccessfulTime, Some(v)) => {
-            *v = time;
-            true
-        }
-        _ => false,
-    })
+    // SAFETY: the safety contract covers c and the value pointer.
+    unsafe {
+        get_status::<M>(c, Function::GetRealStatus, kind, |time| match (kind, value.as_mut()) {
+            (fmi2LastSuccessfulTime, Some(v)) => {
+                *v = time;
+                true
+            }
+            _ => false,
+        })
+    }
 }
 
 pub unsafe fn get_boolean_status<M: Model>(
@@ -391,11 +472,14 @@ pub unsafe fn get_boolean_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    get_status::<M>(c, "fmi2GetBooleanStatus", kind, |_| match (kind, value.as_mut()) {
-        (fmi2Terminated, Some(v)) => {
-            *v = fmi2False; // the FMU never asks to end the simulation
-            true
-        }
-        _ => false,
-    })
+    // SAFETY: the safety contract covers c and the value pointer.
+    unsafe {
+        get_status::<M>(c, Function::GetBooleanStatus, kind, |_| match (kind, value.as_mut()) {
+            (fmi2Terminated, Some(v)) => {
+                *v = fmi2False; // the FMU never asks to end the simulation
+                true
+            }
+            _ => false,
+        })
+    }
 }

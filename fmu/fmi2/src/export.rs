@@ -1,15 +1,31 @@
 //! `export_fmi2!(Model)`: the 34 unprefixed C symbols of an FMI 2.0 co-simulation FMU,
-//! each a one-line call into the generic layer.
+//! each a one-line call into the generic layer, the model's definition built once per
+//! process, and `fmu_model_description`, which returns the model description XML (the
+//! packer reads it from the built library).
 
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
+        #[deny(unsafe_op_in_unsafe_fn)]
         mod fmi2_exports {
             use super::*;
             use std::ffi::c_char;
+            use std::sync::OnceLock;
             use $crate as api;
             use $crate::ffi::*;
             type M = $model;
+
+            static DEFINITION: OnceLock<Result<api::Definition<M>, String>> = OnceLock::new();
+
+            fn definition() -> &'static Result<api::Definition<M>, String> {
+                DEFINITION.get_or_init(api::Definition::build)
+            }
+
+            /// The model description XML, NUL-terminated; null if the table is inconsistent.
+            #[no_mangle]
+            pub extern "C" fn fmu_model_description() -> *const c_char {
+                api::description_xml::<M>(definition)
+            }
 
             #[no_mangle]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
@@ -26,7 +42,8 @@ macro_rules! export_fmi2 {
                 n: usize,
                 cats: *const fmi2String,
             ) -> fmi2Status {
-                api::set_debug_logging::<M>(c, on, n, cats)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::set_debug_logging::<M>(c, on, n, cats) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Instantiate(
@@ -38,11 +55,13 @@ macro_rules! export_fmi2 {
                 visible: fmi2Boolean,
                 logging_on: fmi2Boolean,
             ) -> fmi2Component {
-                api::instantiate::<M>(name, kind, guid, resources, functions, visible, logging_on)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::instantiate::<M>(definition, name, kind, guid, resources, functions, visible, logging_on) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-                api::free_instance::<M>(c)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::free_instance::<M>(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetupExperiment(
@@ -53,23 +72,28 @@ macro_rules! export_fmi2 {
                 stop_defined: fmi2Boolean,
                 stop: fmi2Real,
             ) -> fmi2Status {
-                api::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-                api::enter_initialization_mode::<M>(c)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::enter_initialization_mode::<M>(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-                api::exit_initialization_mode::<M>(c)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::exit_initialization_mode::<M>(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-                api::terminate::<M>(c)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::terminate::<M>(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-                api::reset::<M>(c)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::reset::<M>(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetReal(
@@ -78,7 +102,8 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut fmi2Real,
             ) -> fmi2Status {
-                api::get_real::<M>(c, vr, n, v)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::get_real::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetInteger(
@@ -87,7 +112,8 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut fmi2Integer,
             ) -> fmi2Status {
-                api::get_integer::<M>(c, vr, n, v)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::get_integer::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBoolean(
@@ -96,7 +122,8 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut fmi2Boolean,
             ) -> fmi2Status {
-                api::get_boolean::<M>(c, vr, n, v)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::get_boolean::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetString(
@@ -105,7 +132,8 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *mut fmi2String,
             ) -> fmi2Status {
-                api::get_string::<M>(c, vr, n, v)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::get_string::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetReal(
@@ -114,7 +142,8 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const fmi2Real,
             ) -> fmi2Status {
-                api::set_real::<M>(c, vr, n, v)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::set_real::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetInteger(
@@ -123,7 +152,8 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const fmi2Integer,
             ) -> fmi2Status {
-                api::set_integer::<M>(c, vr, n, v)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::set_integer::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetBoolean(
@@ -132,7 +162,8 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const fmi2Boolean,
             ) -> fmi2Status {
-                api::set_boolean::<M>(c, vr, n, v)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::set_boolean::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetString(
@@ -141,19 +172,23 @@ macro_rules! export_fmi2 {
                 n: usize,
                 v: *const fmi2String,
             ) -> fmi2Status {
-                api::set_string::<M>(c, vr, n, v)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::set_string::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
-                api::get_fmu_state::<M>(c, s)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::get_fmu_state::<M>(c, s) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
-                api::set_fmu_state::<M>(c, s)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::set_fmu_state::<M>(c, s) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
-                api::free_fmu_state::<M>(c, s)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::free_fmu_state::<M>(c, s) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
@@ -161,7 +196,8 @@ macro_rules! export_fmi2 {
                 s: fmi2FMUstate,
                 size: *mut usize,
             ) -> fmi2Status {
-                api::serialized_fmu_state_size::<M>(c, s, size)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::serialized_fmu_state_size::<M>(c, s, size) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
@@ -170,7 +206,8 @@ macro_rules! export_fmi2 {
                 bytes: *mut fmi2Byte,
                 size: usize,
             ) -> fmi2Status {
-                api::serialize_fmu_state::<M>(c, s, bytes, size)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::serialize_fmu_state::<M>(c, s, bytes, size) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
@@ -179,7 +216,8 @@ macro_rules! export_fmi2 {
                 size: usize,
                 s: *mut fmi2FMUstate,
             ) -> fmi2Status {
-                api::deserialize_fmu_state::<M>(c, bytes, size, s)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::deserialize_fmu_state::<M>(c, bytes, size, s) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
@@ -191,7 +229,8 @@ macro_rules! export_fmi2 {
                 _dv_known: *const fmi2Real,
                 _dv_unknown: *mut fmi2Real,
             ) -> fmi2Status {
-                api::get_directional_derivative::<M>(c)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::get_directional_derivative::<M>(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
@@ -201,7 +240,8 @@ macro_rules! export_fmi2 {
                 _order: *const fmi2Integer,
                 _v: *const fmi2Real,
             ) -> fmi2Status {
-                api::set_real_input_derivatives::<M>(c)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::set_real_input_derivatives::<M>(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
@@ -211,7 +251,8 @@ macro_rules! export_fmi2 {
                 _order: *const fmi2Integer,
                 _v: *mut fmi2Real,
             ) -> fmi2Status {
-                api::get_real_output_derivatives::<M>(c)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::get_real_output_derivatives::<M>(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DoStep(
@@ -220,11 +261,13 @@ macro_rules! export_fmi2 {
                 h: fmi2Real,
                 no_prior: fmi2Boolean,
             ) -> fmi2Status {
-                api::do_step::<M>(c, t, h, no_prior)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::do_step::<M>(c, t, h, no_prior) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-                api::cancel_step::<M>(c)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::cancel_step::<M>(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStatus(
@@ -232,7 +275,8 @@ macro_rules! export_fmi2 {
                 kind: fmi2StatusKind,
                 _v: *mut fmi2Status,
             ) -> fmi2Status {
-                api::get_status::<M>(c, "fmi2GetStatus", kind, |_| false)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::get_status::<M>(c, api::states::Function::GetStatus, kind, |_| false) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealStatus(
@@ -240,7 +284,8 @@ macro_rules! export_fmi2 {
                 kind: fmi2StatusKind,
                 v: *mut fmi2Real,
             ) -> fmi2Status {
-                api::get_real_status::<M>(c, kind, v)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::get_real_status::<M>(c, kind, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetIntegerStatus(
@@ -248,7 +293,8 @@ macro_rules! export_fmi2 {
                 kind: fmi2StatusKind,
                 _v: *mut fmi2Integer,
             ) -> fmi2Status {
-                api::get_status::<M>(c, "fmi2GetIntegerStatus", kind, |_| false)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::get_status::<M>(c, api::states::Function::GetIntegerStatus, kind, |_| false) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
@@ -256,7 +302,8 @@ macro_rules! export_fmi2 {
                 kind: fmi2StatusKind,
                 v: *mut fmi2Boolean,
             ) -> fmi2Status {
-                api::get_boolean_status::<M>(c, kind, v)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::get_boolean_status::<M>(c, kind, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStringStatus(
@@ -264,7 +311,8 @@ macro_rules! export_fmi2 {
                 kind: fmi2StatusKind,
                 _v: *mut fmi2String,
             ) -> fmi2Status {
-                api::get_status::<M>(c, "fmi2GetStringStatus", kind, |_| false)
+                // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
+                unsafe { api::get_status::<M>(c, api::states::Function::GetStringStatus, kind, |_| false) }
             }
         }
     };

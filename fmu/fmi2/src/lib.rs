@@ -1,24 +1,32 @@
 //! A generic FMI 2.0 co-simulation export layer, knowing nothing of any particular model.
 //!
-//! A model implements [`Model`]: it declares its variables once ([`Variable`]) and
-//! says what happens when initialization ends, when outputs are read and when a step is
-//! taken. [`export_fmi2!`] then defines the 34 C functions of an FMI 2.0 co-simulation
-//! FMU for it. The layer supplies the rest: the per-instance state machine, panic
-//! containment (no unwinding crosses the C boundary), the importer's logger with the
-//! standard categories, the GUID check (the GUID is a digest of the model description),
-//! the value-reference dispatch, and FMU state get/set/serialize.
+//! A model implements [`Model`]: it declares its variables once ([`Variable`]), its
+//! units and what its events log, and says what happens when initialization ends, when
+//! outputs are read and when a step is taken. [`export_fmi2!`] then defines the 34 C
+//! functions of an FMI 2.0 co-simulation FMU for it, and builds the variable table, the
+//! model description and its GUID once per process. The layer supplies the rest: the
+//! per-instance state machine (one table, [`states`]), panic containment (no unwinding
+//! crosses the C boundary), the importer's logger with the standard categories, the GUID
+//! check (the GUID is a digest of the model description), the value-reference dispatch,
+//! and FMU state get/set/serialize.
+
+#![deny(unsafe_op_in_unsafe_fn)]
 
 mod api;
+mod definition;
 mod export;
 pub mod ffi;
 mod instance;
+pub mod states;
 pub mod variables;
 
 pub use api::*;
+pub use definition::{Capabilities, Definition, Experiment, UnitSpec};
 pub use instance::{Log, State};
-pub use variables::{model_description, model_description_xml, print_description, Experiment, Variable};
+pub use variables::Variable;
 
 use serde::{de::DeserializeOwned, Serialize};
+use std::fmt;
 
 /// When outputs are requested.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -29,23 +37,67 @@ pub enum Phase {
     Simulation,
 }
 
+/// The status a failed model call returns (FMI 2.0 section 2.1.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Severity {
+    /// The call's result is to be thrown away; the instance stays usable.
+    Discard,
+    /// The instance goes to the Error state until fmi2Reset.
+    Error,
+    /// The instance is unusable: only fmi2FreeInstance remains.
+    Fatal,
+}
+
+/// Why a model call failed: its own error, with the status the call returns.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Failure<E> {
+    pub severity: Severity,
+    pub error: E,
+}
+
+impl<E> Failure<E> {
+    pub fn fatal(error: E) -> Self {
+        Failure { severity: Severity::Fatal, error }
+    }
+}
+
+/// A model's errors are fmi2Error unless it says otherwise.
+impl<E> From<E> for Failure<E> {
+    fn from(error: E) -> Self {
+        Failure { severity: Severity::Error, error }
+    }
+}
+
+/// What a model call returns.
+pub type Outcome<E> = Result<(), Failure<E>>;
+
 /// A model an FMU runs. `Default` gives the start values of every variable.
 /// All its state lives in `self` (it is what FMU state saves and restores).
-pub trait Model: Default + Clone + Serialize + DeserializeOwned + 'static {
+pub trait Model: Default + Clone + Serialize + DeserializeOwned + Send + Sync + 'static {
+    /// The model's own error, logged with its `Display`.
+    type Error: fmt::Display;
+
     /// modelName and modelIdentifier (the shared library's name).
     const NAME: &'static str;
     const DESCRIPTION: &'static str;
     const DEFAULT_EXPERIMENT: Experiment;
+    /// The units its variables may name, with their SI decomposition.
+    const UNITS: &'static [UnitSpec];
+    /// What the logEvents category reports.
+    const EVENTS: &'static str;
+    /// The capability flags of the model description; the layer's by default.
+    const CAPABILITIES: Capabilities = Capabilities::LAYER;
 
     /// The variable table, in value-reference order.
     fn variables() -> Vec<Variable<Self>>;
 
     /// Initialization ends; the experiment starts at `start_time`.
-    fn exit_initialization(&mut self, start_time: f64, log: &mut Log) -> Result<(), String>;
+    fn exit_initialization(&mut self, start_time: f64, log: &mut Log) -> Outcome<Self::Error>;
 
     /// Brings the outputs up to date with the parameters and inputs at `time`.
-    fn calculate(&mut self, time: f64, phase: Phase, log: &mut Log) -> Result<(), String>;
+    fn calculate(&mut self, time: f64, phase: Phase, log: &mut Log) -> Outcome<Self::Error>;
 
-    /// Advances from `time` to `time + h`, the inputs held.
-    fn do_step(&mut self, time: f64, h: f64, log: &mut Log) -> Result<(), String>;
+    /// Advances from `time` to `time + h`, the inputs held. The layer calls `calculate`
+    /// for `time` first, so the outputs and anything it computed are current.
+    fn do_step(&mut self, time: f64, h: f64, log: &mut Log) -> Outcome<Self::Error>;
 }

@@ -3,7 +3,7 @@
 //! FMU state serialization, and the description derived from the table.
 
 use fmi2_export::ffi::*;
-use fmi2_export::{self as api, model_description_xml, Experiment, Log, Model, Phase, Variable};
+use fmi2_export::{self as api, Definition, Experiment, Log, Model, Outcome, Phase, UnitSpec, Variable};
 use serde::{Deserialize, Serialize};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::ptr;
@@ -19,17 +19,23 @@ struct Toy {
 }
 
 impl Model for Toy {
+    type Error = String;
     const NAME: &'static str = "Toy";
     const DESCRIPTION: &'static str = "a test model";
     const DEFAULT_EXPERIMENT: Experiment = Experiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
+    const UNITS: &'static [UnitSpec] = &[
+        UnitSpec { name: "1", m: 0, s: 0, rad: 0, display: None },
+        UnitSpec { name: "m", m: 1, s: 0, rad: 0, display: None },
+    ];
+    const EVENTS: &'static str = "Log events: initialization";
 
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<Toy>;
         vec![
-            V::parameter("gain", "gain").real("1", |m| m.gain, |m, v| m.gain = v),
+            V::parameter("gain", "gain").real("1", |m: &Toy| m.gain, |m, v| m.gain = v),
             V::parameter("mode", "0 or 1")
                 .integer(
-                    |m| m.mode,
+                    |m: &Toy| m.mode,
                     |m, v| {
                         if !(0..=1).contains(&v) {
                             return Err(format!("mode {v} is not 0 or 1"));
@@ -39,23 +45,26 @@ impl Model for Toy {
                     },
                 )
                 .range(0, 1),
-            V::input("u", "input").real("m", |m| m.u, |m, v| m.u = v),
-            V::output("y", "gain * u").real_output("m", |m| m.y).feedthrough(),
-            V::output("steps", "steps taken").integer_output(|m| m.steps).discrete(),
+            V::input("u", "input").real("m", |m: &Toy| m.u, |m, v| m.u = v),
+            V::output("y", "gain * u").real_output("m", |m: &Toy| m.y).feedthrough(),
+            V::output("steps", "steps taken").integer_output(|m: &Toy| m.steps).discrete(),
         ]
     }
-    fn exit_initialization(&mut self, _start: f64, log: &mut Log) -> Result<(), String> {
-        log.event("toy initialized");
+    fn exit_initialization(&mut self, _start: f64, log: &mut Log) -> Outcome<String> {
+        log.event(format_args!("toy initialized"));
         Ok(())
     }
-    fn calculate(&mut self, _time: f64, _phase: Phase, _log: &mut Log) -> Result<(), String> {
+    fn calculate(&mut self, _time: f64, _phase: Phase, _log: &mut Log) -> Outcome<String> {
         self.y = self.gain * self.u;
         Ok(())
     }
-    fn do_step(&mut self, _time: f64, _h: f64, log: &mut Log) -> Result<(), String> {
+    fn do_step(&mut self, _time: f64, _h: f64, log: &mut Log) -> Outcome<String> {
         assert!(self.u != 13.0, "unlucky input");
         if self.u < 0.0 {
-            log.warning("negative input");
+            log.warning(format_args!("negative input"));
+        }
+        if self.u == 7.0 {
+            return Err(api::Failure { severity: api::Severity::Discard, error: "seven: step discarded".into() });
         }
         self.steps += 1;
         Ok(())
@@ -102,12 +111,18 @@ fn callbacks(recorder: &mut Recorder) -> fmi2CallbackFunctions {
     }
 }
 
+fn definition() -> &'static Result<Definition<Toy>, String> {
+    static DEFINITION: std::sync::OnceLock<Result<Definition<Toy>, String>> = std::sync::OnceLock::new();
+    DEFINITION.get_or_init(Definition::build)
+}
+
 fn guid() -> CString {
-    CString::new(api::model_description::<Toy>().unwrap().guid).unwrap()
+    CString::new(definition().as_ref().unwrap().guid()).unwrap()
 }
 
 unsafe fn instance(cb: &fmi2CallbackFunctions, logging_on: bool) -> fmi2Component {
     let c = api::instantiate::<Toy>(
+        definition,
         c"toy".as_ptr(),
         fmi2CoSimulation,
         guid().as_ptr(),
@@ -144,11 +159,11 @@ fn a_wrong_guid_gets_no_instance_and_a_message() {
     let mut rec = Recorder::default();
     let cb = callbacks(&mut rec);
     let c = unsafe {
-        api::instantiate::<Toy>(c"toy".as_ptr(), fmi2CoSimulation, c"{nope}".as_ptr(), ptr::null(), &cb, 0, 0)
+        api::instantiate::<Toy>(definition, c"toy".as_ptr(), fmi2CoSimulation, c"{nope}".as_ptr(), ptr::null(), &cb, 0, 0)
     };
     assert!(c.is_null());
     assert!(rec.contains(fmi2Error, "logStatusError", "GUID mismatch"), "{:?}", rec.messages);
-    let c = unsafe { api::instantiate::<Toy>(c"toy".as_ptr(), 0, guid().as_ptr(), ptr::null(), &cb, 0, 0) };
+    let c = unsafe { api::instantiate::<Toy>(definition, c"toy".as_ptr(), 0, guid().as_ptr(), ptr::null(), &cb, 0, 0) };
     assert!(c.is_null(), "model exchange is refused");
 }
 
@@ -291,13 +306,76 @@ fn fmu_state_round_trips_through_bytes() {
 
 #[test]
 fn the_description_comes_from_the_table() {
-    let xml = model_description_xml::<Toy>().unwrap();
+    let xml = definition().as_ref().unwrap().xml();
     assert!(xml.contains(r#"<ScalarVariable name="mode" valueReference="1" description="0 or 1" causality="parameter" variability="fixed" initial="exact">"#));
     assert!(xml.contains(r#"<Integer min="0" max="1" start="0"/>"#));
     assert!(xml.contains(r#"<ScalarVariable name="y" valueReference="3" description="gain * u" causality="output" variability="continuous" initial="calculated">"#));
     assert!(xml.contains(r#"<Unknown index="4" dependencies="3"/>"#), "y depends on u");
     assert!(xml.contains(r#"<Unknown index="5" dependencies=""/>"#), "steps on no input");
     assert!(xml.contains(r#"<Unit name="m">"#) && xml.contains(r#"<Unit name="1">"#));
-    let guid = api::model_description::<Toy>().unwrap().guid;
+    let guid = definition().as_ref().unwrap().guid();
     assert!(xml.contains(&format!("guid=\"{guid}\"")));
+    assert!(xml.contains(r#"<Category name="logEvents" description="Log events: initialization"/>"#));
+    let xml_ptr = api::description_xml::<Toy>(definition);
+    assert_eq!(unsafe { CStr::from_ptr(xml_ptr) }.to_str().unwrap(), xml);
 }
+
+#[test]
+fn a_discard_keeps_the_instance_usable() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        let c = initialized(&cb, false);
+        assert_eq!(set_real(c, 2, 7.0), fmi2OK);
+        assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), fmi2Discard);
+        assert!(rec.contains(fmi2Discard, "logStatusDiscard", "fmi2DoStep: seven: step discarded"), "{:?}", rec.messages);
+        assert_eq!(set_real(c, 2, 1.0), fmi2OK, "still in stepComplete");
+        assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), fmi2OK);
+        api::free_instance::<Toy>(c);
+    }
+}
+
+#[test]
+fn states_follow_the_standards_table() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        let c = initialized(&cb, false);
+        let mut t = 0.0;
+        assert_eq!(api::terminate::<Toy>(c), fmi2OK);
+        assert_eq!(api::get_real_status::<Toy>(c, fmi2LastSuccessfulTime, &mut t), fmi2OK, "allowed when terminated");
+        assert_eq!(set_real(c, 2, 1.0), fmi2Error, "no inputs after fmi2Terminate");
+        assert!(rec.contains(fmi2Error, "logStatusError", "fmi2SetReal: illegal call sequence: not allowed in state Terminated"));
+        assert_eq!(api::get_real_status::<Toy>(c, fmi2LastSuccessfulTime, &mut t), fmi2Error, "not in the Error state");
+        assert_eq!(api::cancel_step::<Toy>(c), fmi2Error, "no step is ever pending");
+        assert_eq!(api::reset::<Toy>(c), fmi2OK);
+        assert_eq!(api::terminate::<Toy>(c), fmi2Error, "nothing to terminate before initialization");
+        api::free_instance::<Toy>(c);
+    }
+}
+
+/// A table whose builder is misused.
+macro_rules! misuse {
+    ($test:ident, $message:literal, $variable:expr) => {
+        #[test]
+        #[should_panic(expected = $message)]
+        fn $test() {
+            type V = Variable<Toy>;
+            let _: V = $variable;
+        }
+    };
+}
+
+misuse!(feedthrough_on_a_parameter, "only outputs can be feedthrough", {
+    V::parameter("gain", "").real("1", |m: &Toy| m.gain, |m, v| m.gain = v).feedthrough()
+});
+misuse!(range_on_a_real, "an Integer range on a Real", {
+    V::parameter("gain", "").real("1", |m: &Toy| m.gain, |m, v| m.gain = v).range(0, 1)
+});
+misuse!(bounds_on_an_integer, "Real bounds on an Integer", {
+    V::output("steps", "").integer_output(|m: &Toy| m.steps).bounds(Some(0.0), None)
+});
+misuse!(a_setter_on_an_output, "an output cannot be set", { V::output("y", "").real("m", |m: &Toy| m.y, |m, v| m.y = v) });
+misuse!(display_unit_without_unit, "a display unit needs a Real with a unit", {
+    V::output("y", "").real_output("", |m: &Toy| m.y).display_unit("deg")
+});

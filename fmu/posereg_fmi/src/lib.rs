@@ -1,0 +1,68 @@
+//! What the posereg FMUs share: their FMI variables built from the core's parameter
+//! descriptors (`posereg::parameters`), so that a parameter's name, description, unit,
+//! bounds and rule are written once, in the core; and the units they use.
+
+use fmi2_export::{Model, UnitSpec, Variable};
+use posereg::parameters::{Access, Kind, Param};
+
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+/// Every unit the posereg FMUs' variables name.
+pub const UNITS: &[UnitSpec] = &[
+    UnitSpec { name: "1", m: 0, s: 0, rad: 0, display: None },
+    UnitSpec { name: "m", m: 1, s: 0, rad: 0, display: None },
+    UnitSpec { name: "s", m: 0, s: 1, rad: 0, display: None },
+    UnitSpec { name: "m/s", m: 1, s: -1, rad: 0, display: None },
+    UnitSpec { name: "1/s", m: 0, s: -1, rad: 0, display: None },
+    UnitSpec { name: "Hz", m: 0, s: -1, rad: 0, display: None },
+    UnitSpec { name: "1/s2", m: 0, s: -2, rad: 0, display: None },
+    UnitSpec { name: "rad", m: 0, s: 0, rad: 1, display: Some(("deg", DEG)) },
+    UnitSpec { name: "rad/s", m: 0, s: -1, rad: 1, display: Some(("deg/s", DEG)) },
+];
+
+/// Whether the variables are parameters or inputs.
+#[derive(Clone, Copy)]
+pub enum Causality {
+    Parameter,
+    Input,
+}
+
+/// The FMI variables of a descriptor table whose struct `S` the model reaches through
+/// `part` / `part_mut`. Setters refuse what the rule refuses (also an open bound, which
+/// the description states and min/max cannot), with the core's error.
+pub fn variables<M, S>(
+    table: &'static [Param<S>],
+    causality: Causality,
+    part: fn(&M) -> &S,
+    part_mut: fn(&mut M) -> &mut S,
+) -> impl Iterator<Item = Variable<M>>
+where
+    M: Model,
+    M::Error: From<posereg::Error>,
+{
+    table.iter().map(move |p| {
+        let parameter = p.parameter;
+        let declared = match causality {
+            Causality::Parameter => Variable::<M>::parameter(parameter.name(), parameter.description()),
+            Causality::Input => Variable::<M>::input(parameter.name(), parameter.description()),
+        };
+        match (parameter.kind(), &p.access) {
+            (Kind::Real { unit, display_unit, rule }, &Access::Real { get, .. }) => {
+                let (min, max) = rule.bounds();
+                let variable = declared
+                    .real_checked(unit, move |m| get(part(m)), move |m, v| Ok(p.set_real(part_mut(m), v)?))
+                    .bounds(min, max);
+                match display_unit {
+                    Some(display) => variable.display_unit(display),
+                    None => variable,
+                }
+            }
+            (Kind::Choice { choices }, &Access::Choice { get, .. }) => {
+                let codes = choices.iter().map(|c| c.0);
+                let (lo, hi) = (codes.clone().min().unwrap_or(0), codes.max().unwrap_or(0));
+                declared.integer(move |m| get(part(m)), move |m, v| Ok(p.set_code(part_mut(m), v)?)).range(lo, hi)
+            }
+            _ => panic!("parameter '{}': its kind and its access disagree", parameter.name()),
+        }
+    })
+}
