@@ -103,7 +103,8 @@ fn parse(args: &[String]) -> Result<(String, Scenario, Option<String>), String> 
         } else if arg == "--help" || arg == "-h" {
             return Err(usage());
         } else {
-            let (name, value) = arg.split_once('=').ok_or_else(|| format!("'{arg}' is not name=value\n\n{}", usage()))?;
+            let (name, value) =
+                arg.split_once('=').ok_or_else(|| format!("'{arg}' is not name=value\n\n{}", usage()))?;
             apply(&mut scenario, name, value)?;
         }
     }

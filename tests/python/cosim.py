@@ -14,6 +14,7 @@ from fmpy.fmi2 import FMU2Slave
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 TARGET = pathlib.Path(os.environ.get("POSEREG_TARGET_DIR", ROOT / "target"))
+FMUS = sorted((TARGET / "fmu").glob("*.fmu"))
 REGULATOR = TARGET / "fmu" / "PoseRegulator.fmu"
 PLANT = TARGET / "fmu" / "Unicycle.fmu"
 POSEREG = TARGET / "release" / "posereg"

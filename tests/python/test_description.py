@@ -3,6 +3,7 @@ and expose the documented variables."""
 
 import ctypes
 import hashlib
+import json
 import math
 import pathlib
 import subprocess
@@ -12,10 +13,9 @@ import zipfile
 import pytest
 from fmpy.validation import validate_fmu
 
-from cosim import PLANT, REGULATOR, TARGET, unpacked
+from cosim import FMUS, POSEREG, REGULATOR, PLANT, unpacked
 
-FMUS = {"PoseRegulator": (REGULATOR, "pose-regulator-description"), "Unicycle": (PLANT, "unicycle-description")}
-ALL = pytest.mark.parametrize("name", FMUS)
+ALL = pytest.mark.parametrize("path", FMUS, ids=[p.stem for p in FMUS])
 
 FUNCTIONS = """fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate fmi2FreeInstance
 fmi2SetupExperiment fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Terminate fmi2Reset
@@ -26,107 +26,131 @@ fmi2DoStep fmi2CancelStep fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus f
 fmi2GetStringStatus""".split()
 
 
+def library(path):
+    _, directory = unpacked(path)
+    return ctypes.CDLL(str(pathlib.Path(directory) / "binaries" / "linux64" / f"{path.stem}.so"))
+
+
+def test_both_fmus_are_found():
+    assert sorted(p.stem for p in FMUS) == ["PoseRegulator", "Unicycle"]
+
+
 @ALL
-def test_fmpy_validate(name):
-    assert validate_fmu(str(FMUS[name][0])) == []
+def test_fmpy_validate(path):
+    assert validate_fmu(str(path)) == []
     fmpy = pathlib.Path(sys.executable).parent / "fmpy"
-    r = subprocess.run([str(fmpy), "validate", str(FMUS[name][0])], capture_output=True, text=True)
+    r = subprocess.run([str(fmpy), "validate", str(path)], capture_output=True, text=True)
     assert r.returncode == 0 and "No problems found" in r.stdout, r.stdout + r.stderr
 
 
 @ALL
-def test_fmutool_check(name):
+def test_fmutool_check(path):
     fmutool = pathlib.Path(sys.executable).parent / "fmutool"
-    r = subprocess.run([str(fmutool), "-input", str(FMUS[name][0]), "-check"], capture_output=True, text=True)
+    r = subprocess.run([str(fmutool), "-input", str(path), "-check"], capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "No semantic error against the FMI-2 standard" in r.stdout
 
 
 @ALL
-def test_packed_description_is_the_generators(name):
-    path, binary = FMUS[name]
-    generated = subprocess.run([str(TARGET / "release" / binary)], capture_output=True, text=True, check=True).stdout
+def test_packed_description_is_the_librarys_own(path):
+    describe = library(path).fmu_model_description
+    describe.restype = ctypes.c_char_p
     with zipfile.ZipFile(path) as z:
-        assert z.read("modelDescription.xml").decode() == generated
-        assert sorted(z.namelist()) == sorted(["modelDescription.xml", f"binaries/linux64/{name}.so"])
+        assert z.read("modelDescription.xml").decode() == describe().decode()
+        assert sorted(z.namelist()) == sorted(["modelDescription.xml", f"binaries/linux64/{path.stem}.so"])
         assert all(i.compress_type == zipfile.ZIP_DEFLATED for i in z.infolist())
 
 
 @ALL
-def test_guid_is_a_digest_of_the_content(name):
-    with zipfile.ZipFile(FMUS[name][0]) as z:
+def test_guid_is_a_digest_of_the_content(path):
+    with zipfile.ZipFile(path) as z:
         xml = z.read("modelDescription.xml").decode()
-    md, _ = unpacked(FMUS[name][0])
+    md, _ = unpacked(path)
     digest = hashlib.sha256(xml.replace(f'guid="{md.guid}"', 'guid=""', 1).encode()).hexdigest()
     h = digest[:32]
     assert md.guid == f"{{{h[:8]}-{h[8:12]}-{h[12:16]}-{h[16:20]}-{h[20:32]}}}"
 
 
 @ALL
-def test_value_references_are_unique(name):
-    md, _ = unpacked(FMUS[name][0])
+def test_value_references_are_unique(path):
+    md, _ = unpacked(path)
     refs = [v.valueReference for v in md.modelVariables]
     assert len(refs) == len(set(refs))
 
 
 @ALL
-def test_exports_all_34_functions(name):
-    _, directory = unpacked(FMUS[name][0])
-    library = ctypes.CDLL(str(pathlib.Path(directory) / "binaries" / "linux64" / f"{name}.so"))
-    missing = [f for f in FUNCTIONS if not hasattr(library, f)]
+def test_exports_all_34_functions(path):
+    lib = library(path)
+    missing = [f for f in FUNCTIONS if not hasattr(lib, f)]
     assert len(FUNCTIONS) == 34 and missing == []
 
 
 @ALL
-def test_default_experiment_and_capabilities(name):
-    md, _ = unpacked(FMUS[name][0])
+def test_default_experiment_and_capabilities(path):
+    md, _ = unpacked(path)
     e = md.defaultExperiment
     assert (float(e.startTime), float(e.stopTime), float(e.stepSize)) == (0.0, 32.0, 0.01)
     cs = md.coSimulation
     assert cs.canHandleVariableCommunicationStepSize and cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
 
 
-def table(name):
-    md, _ = unpacked(FMUS[name][0])
+def descriptors():
+    """Every parameter as the core's descriptors define it (`posereg parameters`)."""
+    out = subprocess.run([str(POSEREG), "parameters"], capture_output=True, text=True, check=True).stdout
+    return json.loads(out)
+
+
+@pytest.mark.parametrize("path,scope", [(REGULATOR, "regulator"), (PLANT, "plant")], ids=["PoseRegulator", "Unicycle"])
+def test_parameters_are_the_core_descriptors(path, scope):
+    md, _ = unpacked(path)
+    variables = {v.name: v for v in md.modelVariables}
+    expected = [d for d in descriptors() if d["scope"] == scope]
+    parameters = [v.name for v in md.modelVariables if v.causality == "parameter"]
+    assert parameters == [d["name"] for d in expected], "the FMU's parameters, in order, are the descriptors'"
+    for d in expected:
+        v = variables[d["name"]]
+        assert (v.type, v.description) == (d["type"], d["description"]), d["name"]
+        number = float if d["type"] == "Real" else int
+        assert number(v.start) == d["default"], d["name"]
+        if d["type"] == "Real":
+            assert (v.unit, v.displayUnit) == (d["unit"], d["display_unit"]), d["name"]
+            for bound, value in (("min", v.min), ("max", v.max)):
+                assert (None if value is None else float(value)) == d[bound], (d["name"], bound)
+            if d["open_interval"]:
+                assert v.description.endswith(d["open_interval"]), "an open bound is stated in the description"
+        else:
+            codes = [c[0] for c in d["choices"]]
+            assert (int(v.min), int(v.max)) == (min(codes), max(codes)), d["name"]
+            assert all(f"{code} {label}" in v.description for code, label in d["choices"]), d["name"]
+
+
+def table(path):
+    md, _ = unpacked(path)
     return {v.name: (v.type, v.causality, v.unit, v.start) for v in md.modelVariables}
 
 
-def test_pose_regulator_variables():
-    t = table("PoseRegulator")
-    expected_parameters = {
-        "controller": ("Integer", None, "1"), "kp": ("Real", "1/s", "1.5"), "ki": ("Real", "1/s2", "1.5"),
-        "k1": ("Real", None, "0.6"), "k2": ("Real", None, "0.03"), "l": ("Real", "m", "0.1"),
-        "tau": ("Real", "s", "30"), "x_goal": ("Real", "m", "0"), "y_goal": ("Real", "m", "0"),
-        "theta_goal": ("Real", "rad", "0"), "direction_mode": ("Integer", None, "0"), "target": ("Integer", None, "1"),
-        "time_law": ("Integer", None, "0"), "phi_step": ("Real", "rad", "0.17453292519943295"),
-        "lookahead": ("Real", "1", "0.1"), "length_factor": ("Real", "1", "2"),
-        "v_max": ("Real", "m/s", "0"), "omega_max": ("Real", "rad/s", "0"),
-    }
-    for n, (ty, unit, start) in expected_parameters.items():
-        assert t[n][:3] == (ty, "parameter", unit), n
-        assert float(t[n][3]) == float(start), n
+def test_pose_regulator_inputs_and_outputs():
+    t = table(REGULATOR)
     for n, unit in {"x": "m", "y": "m", "theta": "rad"}.items():
         assert t[n][:3] == ("Real", "input", unit) and float(t[n][3]) == 0.0
     outputs = {"v": "m/s", "omega": "rad/s", "x_ref": "m", "y_ref": "m", "z1": "m", "z2": "m", "e1": "m", "e2": "m",
-               "phi": "rad", "path_length": "m", "direction": None, "family": None}
+               "theta_error": "rad", "phi": "rad", "path_length": "m", "direction": None, "family": None}
     for n, unit in outputs.items():
         assert t[n][1:3] == ("output", unit) and t[n][3] is None, n
     assert t["direction"][0] == t["family"][0] == "Integer"
-    assert math.isclose(float(t["phi_step"][3]), math.radians(10), rel_tol=1e-15)
 
 
-def test_unicycle_variables():
-    t = table("Unicycle")
-    starts = {"x0": 3, "y0": 2, "theta0": math.pi, "d1": 0.1, "d2": -0.1, "d1_amp": 0, "d1_freq": 0, "d2_amp": 0,
-              "d2_freq": 0, "v_max": 0, "omega_max": 0}
-    units = {"x0": "m", "y0": "m", "theta0": "rad", "d1": "m/s", "d2": "rad/s", "d1_amp": "m/s", "d1_freq": "Hz",
-             "d2_amp": "rad/s", "d2_freq": "Hz", "v_max": "m/s", "omega_max": "rad/s"}
-    for n, start in starts.items():
-        assert t[n][:3] == ("Real", "parameter", units[n]) and float(t[n][3]) == start, n
+def test_unicycle_inputs_and_outputs():
+    t = table(PLANT)
     for n, unit in {"v": "m/s", "omega": "rad/s", "push_vx": "m/s", "push_vy": "m/s"}.items():
         assert t[n][:3] == ("Real", "input", unit) and float(t[n][3]) == 0.0, n
     for n, unit in {"x": "m", "y": "m", "theta": "rad"}.items():
         assert t[n][:3] == ("Real", "output", unit), n
+
+
+def test_the_unicycle_starts_at_the_papers_start():
+    t = table(PLANT)
+    assert [float(t[n][3]) for n in ("x0", "y0", "theta0", "d1", "d2")] == [3, 2, math.pi, 0.1, -0.1]
 
 
 def test_model_structure_lists_direct_feedthrough():

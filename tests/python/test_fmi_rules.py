@@ -59,16 +59,21 @@ def test_bad_parameters_are_named(capsys):
     reg = Slave(REGULATOR, "reg")
     fails(lambda: reg.set(controller=3), capsys, "invalid option controller = 3")
     reg.fmu.freeInstance()
-    for name, value, message in [("l", 0.0, "invalid parameter l = 0"), ("tau", -1.0, "invalid parameter tau = -1"),
-                                 ("lookahead", 1.5, "invalid parameter lookahead = 1.5"),
-                                 ("kp", -1.0, "invalid parameter kp = -1")]:
+    # refused when set, open bounds included, with the rule in the message; the value stays
+    for name, value, message in [("l", 0.0, "invalid parameter l = 0: it must be a finite number greater than 0"),
+                                 ("tau", -1.0, "invalid parameter tau = -1"),
+                                 ("lookahead", 1.0, "invalid parameter lookahead = 1: it must be a fraction strictly"),
+                                 ("phi_step", 0.0, "invalid parameter phi_step = 0"),
+                                 ("k1", -1.0, "invalid parameter k1 = -1")]:
         reg = Slave(REGULATOR, "reg")
-        reg.set(**{name: value})
-        reg.fmu.setupExperiment(startTime=0.0)
+        fails(lambda: reg.set(**{name: value}), capsys, f"[ERROR] fmi2SetReal: '{name}': {message}")
+        reg.fmu.reset()
         reg.fmu.enterInitializationMode()
-        reg.set(**START)
-        fails(reg.fmu.exitInitializationMode, capsys, "cannot plan", message)
+        assert reg.get(name) == [float(reg.variables[name].start)], "the refused value was not taken"
         reg.fmu.freeInstance()
+    plant = Slave(PLANT, "plant")
+    fails(lambda: plant.set(d1_freq=-1.0), capsys, "invalid parameter d1_freq = -1: it must be a finite number, 0 or more")
+    plant.fmu.freeInstance()
 
 
 def test_planning_failures_are_errors_not_nan(capsys):

@@ -36,7 +36,11 @@ fn panic_text(payload: &(dyn Any + Send)) -> String {
 
 /// Runs `f` on the instance behind `c` if the state table allows `function`,
 /// containing panics and recording failures.
-unsafe fn call<M: Model>(c: fmi2Component, function: Function, f: impl FnOnce(&mut Instance<M>) -> Outcome) -> fmi2Status {
+unsafe fn call<M: Model>(
+    c: fmi2Component,
+    function: Function,
+    f: impl FnOnce(&mut Instance<M>) -> Outcome,
+) -> fmi2Status {
     // SAFETY: a non-null component is an instance of this model (the safety contract).
     let Some(instance) = (unsafe { (c as *mut Instance<M>).as_mut() }) else { return fmi2Error };
     let name = function.name();
@@ -130,7 +134,9 @@ unsafe fn early_log(functions: *const fmi2CallbackFunctions, name: fmi2String, m
     let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
     let name = if name.is_null() { c"".as_ptr() } else { name };
     // SAFETY: the importer's logger with its environment, "%s" and one C string argument.
-    unsafe { logger(f.componentEnvironment, name, fmi2Error, c"logStatusError".as_ptr(), c"%s".as_ptr(), text.as_ptr()) };
+    unsafe {
+        logger(f.componentEnvironment, name, fmi2Error, c"logStatusError".as_ptr(), c"%s".as_ptr(), text.as_ptr())
+    };
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -233,7 +239,12 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
     unsafe { call::<M>(c, Function::Reset, |i| i.reset()) }
 }
 
-pub unsafe fn get_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Real) -> fmi2Status {
+pub unsafe fn get_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    v: *mut fmi2Real,
+) -> fmi2Status {
     // SAFETY: the safety contract covers c and both arrays of n elements.
     unsafe { call::<M>(c, Function::GetReal, |i| i.get_real(slice(vr, n)?, slice_mut(v, n)?)) }
 }
@@ -353,7 +364,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
     }
 }
 
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
     // SAFETY: the safety contract covers c, the state and the size pointer.
     unsafe {
         call::<M>(c, Function::SerializedFMUstateSize, |i| {

@@ -41,7 +41,8 @@ pub struct Capabilities {
 impl Capabilities {
     /// What the layer provides: variable steps, FMU state with serialization (no input
     /// interpolation, output derivatives, directional derivatives or asynchronous steps).
-    pub const LAYER: Capabilities = Capabilities { variable_step: true, get_and_set_state: true, serialize_state: true };
+    pub const LAYER: Capabilities =
+        Capabilities { variable_step: true, get_and_set_state: true, serialize_state: true };
 }
 
 /// A model's FMU, built once: its table, its description and the XML.
@@ -86,9 +87,13 @@ fn check_table<M: Model>(table: &[Variable<M>]) -> Result<(), String> {
             return Err(format!("variable '{}' is declared twice", v.name));
         }
         if let Access::Real { unit: Some(unit), display_unit, .. } = v.access {
-            let spec = unit_spec::<M>(unit).ok_or_else(|| format!("variable '{}': unit '{unit}' is not declared", v.name))?;
+            let spec =
+                unit_spec::<M>(unit).ok_or_else(|| format!("variable '{}': unit '{unit}' is not declared", v.name))?;
             if display_unit.is_some_and(|d| spec.display.map(|(name, _)| name) != Some(d)) {
-                return Err(format!("variable '{}': display unit {display_unit:?} is not defined for '{unit}'", v.name));
+                return Err(format!(
+                    "variable '{}': display unit {display_unit:?} is not defined for '{unit}'",
+                    v.name
+                ));
             }
         }
     }

@@ -56,7 +56,9 @@ macro_rules! export_fmi2 {
                 logging_on: fmi2Boolean,
             ) -> fmi2Component {
                 // SAFETY: the importer calls under the FMI 2.0 contract, which is api's.
-                unsafe { api::instantiate::<M>(definition, name, kind, guid, resources, functions, visible, logging_on) }
+                unsafe {
+                    api::instantiate::<M>(definition, name, kind, guid, resources, functions, visible, logging_on)
+                }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {

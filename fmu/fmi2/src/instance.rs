@@ -196,7 +196,12 @@ fn refusal<E: fmt::Display>(failure: Failure<E>) -> Refusal {
 }
 
 impl<M: Model> Instance<M> {
-    pub fn new(name: CString, callbacks: fmi2CallbackFunctions, logging_on: bool, definition: &'static Definition<M>) -> Self {
+    pub fn new(
+        name: CString,
+        callbacks: fmi2CallbackFunctions,
+        logging_on: bool,
+        definition: &'static Definition<M>,
+    ) -> Self {
         let mut enabled = [true; 7];
         if !logging_on {
             // without debug logging, still report every non-OK status
@@ -300,7 +305,13 @@ impl<M: Model> Instance<M> {
     }
 
     /// Writes variables through `apply`, which returns `None` for the wrong type.
-    fn write<T: Copy>(&mut self, vrs: &[fmi2ValueReference], values: &[T], wanted: &str, apply: Apply<M, T>) -> Outcome {
+    fn write<T: Copy>(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        values: &[T],
+        wanted: &str,
+        apply: Apply<M, T>,
+    ) -> Outcome {
         for (&vr, &value) in vrs.iter().zip(values) {
             let v = self.variable(vr)?;
             settable(v, self.now.state)?;

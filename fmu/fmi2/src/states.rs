@@ -84,7 +84,8 @@ const TABLE: [(Function, &str, [bool; 5]); 30] = [
     (GetStringStatus,          "fmi2GetStringStatus",           [O,   O,   X,   X,   O]),
 ];
 
-const COLUMNS: [State; 5] = [State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated, State::Error];
+const COLUMNS: [State; 5] =
+    [State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated, State::Error];
 
 impl Function {
     fn row(self) -> &'static (Function, &'static str, [bool; 5]) {

@@ -37,7 +37,10 @@ pub enum Role {
     Input,
     /// Calculated; `feedthrough`: depends on the inputs at the same communication point;
     /// `discrete`: changes only at initialization or events.
-    Output { feedthrough: bool, discrete: bool },
+    Output {
+        feedthrough: bool,
+        discrete: bool,
+    },
 }
 
 pub struct Variable<M: Model> {
@@ -90,7 +93,14 @@ impl Declared {
     ) -> Variable<M> {
         self.settable("set");
         let unit = (!unit.is_empty()).then_some(unit);
-        self.with(Access::Real { get: Box::new(get), set: Some(Box::new(set)), unit, display_unit: None, min: None, max: None })
+        self.with(Access::Real {
+            get: Box::new(get),
+            set: Some(Box::new(set)),
+            unit,
+            display_unit: None,
+            min: None,
+            max: None,
+        })
     }
     /// An Integer parameter or input; the setter may refuse a value (e.g. an
     /// enumeration code out of range).
@@ -103,7 +113,11 @@ impl Declared {
         self.with(Access::Integer { get: Box::new(get), set: Some(Box::new(set)), min: None, max: None })
     }
     /// A Real output.
-    pub fn real_output<M: Model>(self, unit: &'static str, get: impl Fn(&M) -> f64 + Send + Sync + 'static) -> Variable<M> {
+    pub fn real_output<M: Model>(
+        self,
+        unit: &'static str,
+        get: impl Fn(&M) -> f64 + Send + Sync + 'static,
+    ) -> Variable<M> {
         self.readonly();
         let unit = (!unit.is_empty()).then_some(unit);
         self.with(Access::Real { get: Box::new(get), set: None, unit, display_unit: None, min: None, max: None })

@@ -159,7 +159,16 @@ fn a_wrong_guid_gets_no_instance_and_a_message() {
     let mut rec = Recorder::default();
     let cb = callbacks(&mut rec);
     let c = unsafe {
-        api::instantiate::<Toy>(definition, c"toy".as_ptr(), fmi2CoSimulation, c"{nope}".as_ptr(), ptr::null(), &cb, 0, 0)
+        api::instantiate::<Toy>(
+            definition,
+            c"toy".as_ptr(),
+            fmi2CoSimulation,
+            c"{nope}".as_ptr(),
+            ptr::null(),
+            &cb,
+            0,
+            0,
+        )
     };
     assert!(c.is_null());
     assert!(rec.contains(fmi2Error, "logStatusError", "GUID mismatch"), "{:?}", rec.messages);
@@ -328,7 +337,11 @@ fn a_discard_keeps_the_instance_usable() {
         let c = initialized(&cb, false);
         assert_eq!(set_real(c, 2, 7.0), fmi2OK);
         assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), fmi2Discard);
-        assert!(rec.contains(fmi2Discard, "logStatusDiscard", "fmi2DoStep: seven: step discarded"), "{:?}", rec.messages);
+        assert!(
+            rec.contains(fmi2Discard, "logStatusDiscard", "fmi2DoStep: seven: step discarded"),
+            "{:?}",
+            rec.messages
+        );
         assert_eq!(set_real(c, 2, 1.0), fmi2OK, "still in stepComplete");
         assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), fmi2OK);
         api::free_instance::<Toy>(c);
@@ -345,7 +358,11 @@ fn states_follow_the_standards_table() {
         assert_eq!(api::terminate::<Toy>(c), fmi2OK);
         assert_eq!(api::get_real_status::<Toy>(c, fmi2LastSuccessfulTime, &mut t), fmi2OK, "allowed when terminated");
         assert_eq!(set_real(c, 2, 1.0), fmi2Error, "no inputs after fmi2Terminate");
-        assert!(rec.contains(fmi2Error, "logStatusError", "fmi2SetReal: illegal call sequence: not allowed in state Terminated"));
+        assert!(rec.contains(
+            fmi2Error,
+            "logStatusError",
+            "fmi2SetReal: illegal call sequence: not allowed in state Terminated"
+        ));
         assert_eq!(api::get_real_status::<Toy>(c, fmi2LastSuccessfulTime, &mut t), fmi2Error, "not in the Error state");
         assert_eq!(api::cancel_step::<Toy>(c), fmi2Error, "no step is ever pending");
         assert_eq!(api::reset::<Toy>(c), fmi2OK);
@@ -375,7 +392,9 @@ misuse!(range_on_a_real, "an Integer range on a Real", {
 misuse!(bounds_on_an_integer, "Real bounds on an Integer", {
     V::output("steps", "").integer_output(|m: &Toy| m.steps).bounds(Some(0.0), None)
 });
-misuse!(a_setter_on_an_output, "an output cannot be set", { V::output("y", "").real("m", |m: &Toy| m.y, |m, v| m.y = v) });
+misuse!(a_setter_on_an_output, "an output cannot be set", {
+    V::output("y", "").real("m", |m: &Toy| m.y, |m, v| m.y = v)
+});
 misuse!(display_unit_without_unit, "a display unit needs a Real with a unit", {
     V::output("y", "").real_output("", |m: &Toy| m.y).display_unit("deg")
 });

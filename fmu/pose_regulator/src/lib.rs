@@ -108,11 +108,17 @@ impl Model for PoseRegulator {
         table.extend(variables(MEASURED_POSE, Causality::Input, |m: &Self| &m.pose, |m| &mut m.pose));
         table.extend([
             V::output("v", "Linear velocity command").real_output("m/s", |m: &Self| m.out.command.v).feedthrough(),
-            V::output("omega", "Angular velocity command").real_output("rad/s", |m: &Self| m.out.command.omega).feedthrough(),
+            V::output("omega", "Angular velocity command")
+                .real_output("rad/s", |m: &Self| m.out.command.omega)
+                .feedthrough(),
             V::output("x_ref", "Reference z_d, x").real_output("m", |m: &Self| m.position(|t| t.z_d.x, |p| p.x)),
             V::output("y_ref", "Reference z_d, y").real_output("m", |m: &Self| m.position(|t| t.z_d.y, |p| p.y)),
-            V::output("z1", "Controlled point z, x").real_output("m", |m: &Self| m.position(|t| t.z.x, |p| p.x)).feedthrough(),
-            V::output("z2", "Controlled point z, y").real_output("m", |m: &Self| m.position(|t| t.z.y, |p| p.y)).feedthrough(),
+            V::output("z1", "Controlled point z, x")
+                .real_output("m", |m: &Self| m.position(|t| t.z.x, |p| p.x))
+                .feedthrough(),
+            V::output("z2", "Controlled point z, y")
+                .real_output("m", |m: &Self| m.position(|t| t.z.y, |p| p.y))
+                .feedthrough(),
             V::output("e1", "Tracking error z - z_d, x")
                 .real_output("m", |m: &Self| m.out.tracking.map_or(0.0, |t| t.sample.e.x))
                 .feedthrough(),
@@ -133,7 +139,9 @@ impl Model for PoseRegulator {
                 .real_output("rad", |m: &Self| m.out.phi)
                 .display_unit("deg")
                 .discrete(),
-            V::output("path_length", "Length of the chosen path").real_output("m", |m: &Self| m.out.path_length).discrete(),
+            V::output("path_length", "Length of the chosen path")
+                .real_output("m", |m: &Self| m.out.path_length)
+                .discrete(),
         ]);
         table
     }

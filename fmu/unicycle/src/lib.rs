@@ -20,7 +20,13 @@ pub struct Unicycle {
 impl Default for Unicycle {
     /// The paper's start and disturbances.
     fn default() -> Self {
-        Unicycle { start: paper::START, plant: paper::PLANT, command: Command::default(), push: Vec2::ZERO, pose: paper::START }
+        Unicycle {
+            start: paper::START,
+            plant: paper::PLANT,
+            command: Command::default(),
+            push: Vec2::ZERO,
+            pose: paper::START,
+        }
     }
 }
 
