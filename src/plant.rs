@@ -79,7 +79,7 @@ impl Unicycle {
             let (s, c) = p[2].sin_cos();
             [v * c + push.x, v * s + push.y, w.omega + self.d2.at(t)]
         };
-        let p = (0..n).fold([pose.x, pose.y, pose.theta], |p, i| rk4(&rate, t + i as f64 * dt, p, dt));
+        let p = (0..n).fold([pose.x, pose.y, pose.theta], |p, i| rk4(rate, t + i as f64 * dt, p, dt));
         Pose::new(p[0], p[1], p[2])
     }
 }

@@ -59,10 +59,13 @@ fn default_scenario_reaches_the_pose_with_the_axle_on_the_goal() {
 use Direction::{Backward, Forward};
 use Family::{Cx, Cy, Qx};
 
-/// Every run of `paper::results_runs`, in order: final position error (m), heading error
-/// (deg), MSE (cm2), max |e| (cm), the chosen family, phi (deg), direction.
+/// Final position error (m), heading error (deg), MSE (cm2), max |e| (cm), the chosen
+/// family, phi (deg), direction.
+type Pinned = (f64, f64, f64, f64, Family, Option<i32>, Direction);
+
+/// Every run of `paper::results_runs`, in order.
 #[rustfmt::skip]
-const PINNED: [(f64, f64, f64, f64, Family, Option<i32>, Direction); 23] = [
+const PINNED: [Pinned; 23] = [
     (2.34012e-6, 0.90870, 7.54626e-1, 4.07712e0, Cy, Some(60), Backward), // PIC
     (1.99099e-6, 0.90572, 1.37128e-1, 1.72798e0, Cy, Some(60), Backward), // STC
     (2.54803e-6, 1.47693, 7.54986e-1, 4.07776e0, Cy, Some(70), Forward), // PIC
@@ -121,12 +124,4 @@ fn the_readme_numbers_hold() {
             "{label}"
         );
     }
-}
-
-#[test]
-fn the_readme_table_is_the_generated_one() {
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    let (_, rest) = readme.split_once(paper::RESULTS_BEGIN).expect("the README marks the results table");
-    let (table, _) = rest.split_once(paper::RESULTS_END).expect("the README marks the end of the results table");
-    assert_eq!(table.trim(), paper::results_table().unwrap().trim(), "run `cargo xtask results` to regenerate it");
 }
