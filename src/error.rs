@@ -32,13 +32,9 @@ pub enum Error {
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Error::InvalidParameter { parameter, value } => write!(
-                f,
-                "invalid parameter {} = {}: it must be {}",
-                parameter.name(),
-                value,
-                parameter.rule().map_or("one of its codes", |r| r.describe())
-            ),
+            Error::InvalidParameter { parameter, value } => {
+                write!(f, "invalid parameter {} = {value}: it must be {}", parameter.name(), parameter.admitted())
+            }
             Error::InvalidOption { parameter, value } => {
                 let allowed = match parameter.kind() {
                     Kind::Choice { choices } => describe(choices),

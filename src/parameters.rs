@@ -12,71 +12,95 @@ use crate::plant::Unicycle;
 use crate::reference::TimeLaw;
 use crate::regulator::Config;
 use crate::sim::{Push, Scenario};
-use std::f64::consts::FRAC_PI_2;
 
-/// The rule a Real parameter's value must obey; it also gives the model description's
-/// min and max (an open bound is advertised as its closure and stated in the description).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Rule {
-    Finite,
-    Positive,
-    NonNegative,
-    /// (0, 90 deg]
-    PhiStep,
-    /// (0, 1)
-    OpenUnit,
-    AtLeastOne,
+/// The interval a Real parameter's value must lie in. Every rule is bounded, so that no
+/// admitted value can make the planner, the trackers or the plant overflow (the limits
+/// are far beyond any robot's); the bounds are the model description's min and max, and
+/// an open bound, which min/max cannot say, is stated in the description.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rule {
+    pub min: f64,
+    pub max: f64,
+    pub min_open: bool,
+    pub max_open: bool,
 }
 
-impl Rule {
-    pub fn admits(self, value: f64) -> bool {
-        value.is_finite()
-            && match self {
-                Rule::Finite => true,
-                Rule::Positive => value > 0.0,
-                Rule::NonNegative => value >= 0.0,
-                Rule::PhiStep => value > 0.0 && value <= FRAC_PI_2 * (1.0 + 1e-12),
-                Rule::OpenUnit => value > 0.0 && value < 1.0,
-                Rule::AtLeastOne => value >= 1.0,
-            }
-    }
+const DEG: f64 = std::f64::consts::PI / 180.0;
 
-    /// What an admitted value is, for error messages.
-    pub fn describe(self) -> &'static str {
-        match self {
-            Rule::Finite => "a finite number",
-            Rule::Positive => "a finite number greater than 0",
-            Rule::NonNegative => "a finite number, 0 or more",
-            Rule::PhiStep => "an angle in (0, pi/2] rad, i.e. (0, 90 deg]",
-            Rule::OpenUnit => "a fraction strictly between 0 and 1",
-            Rule::AtLeastOne => "a finite number, 1 or more",
-        }
+impl Rule {
+    const fn closed(min: f64, max: f64) -> Rule {
+        Rule { min, max, min_open: false, max_open: false }
+    }
+    /// Positions and goals (m): 1000 km either way.
+    pub const POSITION: Rule = Rule::closed(-1e6, 1e6);
+    /// Headings (rad).
+    pub const ANGLE: Rule = Rule::closed(-1e6, 1e6);
+    pub const GAIN: Rule = Rule::closed(0.0, 1e4);
+    /// l (m).
+    pub const OFFSET: Rule = Rule::closed(1e-4, 1e2);
+    /// tau (s).
+    pub const ARRIVAL: Rule = Rule::closed(1e-3, 1e7);
+    /// The cubics' start-angle step: at most 2 x 1803 candidates.
+    pub const PHI_STEP: Rule = Rule::closed(0.1 * DEG, 90.0 * DEG);
+    pub const FRACTION: Rule = Rule { min: 0.0, max: 1.0, min_open: true, max_open: true };
+    pub const LENGTH_FACTOR: Rule = Rule::closed(1.0, 1e3);
+    /// A speed limit; 0 means none.
+    pub const LIMIT: Rule = Rule::closed(0.0, 1e6);
+    /// A disturbance offset (m/s or rad/s).
+    pub const DISTURBANCE: Rule = Rule::closed(-1e3, 1e3);
+    pub const AMPLITUDE: Rule = Rule::closed(0.0, 1e3);
+    /// A disturbance frequency (Hz): the plant's substeps resolve up to 100 Hz.
+    pub const FREQUENCY: Rule = Rule::closed(0.0, 100.0);
+    /// A push velocity (m/s).
+    pub const PUSH: Rule = Rule::closed(-1e3, 1e3);
+    /// A time of the run (s).
+    pub const TIME: Rule = Rule::closed(-1e9, 1e9);
+    pub const DURATION: Rule = Rule::closed(0.0, 1e9);
+    pub const STEP: Rule = Rule { min: 0.0, max: 1e6, min_open: true, max_open: false };
+
+    pub fn admits(self, value: f64) -> bool {
+        let above = if self.min_open { value > self.min } else { value >= self.min };
+        let below = if self.max_open { value < self.max } else { value <= self.max };
+        above && below // false for NaN
     }
 
     /// The closed interval the model description advertises (min, max).
     pub fn bounds(self) -> (Option<f64>, Option<f64>) {
-        match self {
-            Rule::Finite => (None, None),
-            Rule::Positive | Rule::NonNegative => (Some(0.0), None),
-            Rule::PhiStep => (Some(0.0), Some(FRAC_PI_2)),
-            Rule::OpenUnit => (Some(0.0), Some(1.0)),
-            Rule::AtLeastOne => (Some(1.0), None),
-        }
+        (Some(self.min), Some(self.max))
     }
 
-    /// The interval in words where a bound is open (min/max cannot say so).
-    pub fn open_interval(self) -> Option<&'static str> {
-        match self {
-            Rule::Positive => Some("> 0"),
-            Rule::PhiStep => Some("(0, 90 deg]"),
-            Rule::OpenUnit => Some("(0, 1)"),
-            Rule::Finite | Rule::NonNegative | Rule::AtLeastOne => None,
+    fn has_open_bound(self) -> bool {
+        self.min_open || self.max_open
+    }
+
+    /// "[0.0001, 100] m", in the display unit where there is one.
+    fn interval(self, unit: &str, display_unit: Option<&str>) -> String {
+        let (factor, unit) = match display_unit {
+            Some("deg") => (1.0 / DEG, "deg"),
+            _ => (1.0, unit),
+        };
+        let (open, close) = (if self.min_open { "(" } else { "[" }, if self.max_open { ")" } else { "]" });
+        let text = format!("{open}{}, {}{close}", number(self.min * factor), number(self.max * factor));
+        match unit {
+            "" | "1" => text,
+            unit => format!("{text} {unit}"),
         }
     }
 }
 
+/// A bound as people write it: 0.1, 90, 1e6, 1e-4.
+fn number(x: f64) -> String {
+    if x != 0.0 && !(1e-3..1e4).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        // rounded to 10 digits, so that 90 deg reads 90 after the conversion from rad
+        let rounded = format!("{x:.10}");
+        rounded.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
 /// What kind of value a parameter takes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Kind {
     Real {
         unit: &'static str,
@@ -215,72 +239,72 @@ parameters! {
     /// PoseRegulator's parameters, in the FMU's order.
     REGULATOR: Config {
         Controller "controller": choice(ControllerKind) = controller, "Tracker";
-        Kp "kp": real("1/s", NonNegative) = gains.kp, "PIC proportional gain";
-        Ki "ki": real("1/s2", NonNegative) = gains.ki, "PIC integral gain";
-        K1 "k1": real("", NonNegative) = gains.k1, "STC gain k1 (m^1/2/s)";
-        K2 "k2": real("", NonNegative) = gains.k2, "STC gain k2 (m/s2)";
-        L "l": real("m", Positive) = l, "Distance of the virtual point from the axle";
-        Tau "tau": real("s", Positive) = tau, "Arrival time after the start time";
-        XGoal "x_goal": real("m", Finite) = goal.x, "Goal x";
-        YGoal "y_goal": real("m", Finite) = goal.y, "Goal y";
-        ThetaGoal "theta_goal": real("rad", Finite, "deg") = goal.theta, "Goal heading";
+        Kp "kp": real("1/s", GAIN) = gains.kp, "PIC proportional gain";
+        Ki "ki": real("1/s2", GAIN) = gains.ki, "PIC integral gain";
+        K1 "k1": real("", GAIN) = gains.k1, "STC gain k1 (m^1/2/s)";
+        K2 "k2": real("", GAIN) = gains.k2, "STC gain k2 (m/s2)";
+        L "l": real("m", OFFSET) = l, "Distance of the virtual point from the axle";
+        Tau "tau": real("s", ARRIVAL) = tau, "Arrival time after the start time";
+        XGoal "x_goal": real("m", POSITION) = goal.x, "Goal x";
+        YGoal "y_goal": real("m", POSITION) = goal.y, "Goal y";
+        ThetaGoal "theta_goal": real("rad", ANGLE, "deg") = goal.theta, "Goal heading";
         DirectionMode "direction_mode": choice(DirectionMode) = planner.direction_mode, "";
         Target "target": choice(Target) = planner.target, "";
         TimeLaw "time_law": choice(TimeLaw) = planner.time_law, "";
-        PhiStep "phi_step": real("rad", PhiStep, "deg") = planner.phi_step, "Step of the cubics' start-angle grid";
-        Lookahead "lookahead": real("1", OpenUnit) = planner.lookahead,
+        PhiStep "phi_step": real("rad", PHI_STEP, "deg") = planner.phi_step, "Step of the cubics' start-angle grid";
+        Lookahead "lookahead": real("1", FRACTION) = planner.lookahead,
             "Fraction of the path left where the slope error is taken";
-        LengthFactor "length_factor": real("1", AtLeastOne) = planner.length_factor,
+        LengthFactor "length_factor": real("1", LENGTH_FACTOR) = planner.length_factor,
             "Longest admissible path over the straight distance";
-        VMax "v_max": real("m/s", NonNegative) = planner.v_max, "Linear speed limit checked when planning, 0 = none";
-        OmegaMax "omega_max": real("rad/s", NonNegative) = planner.omega_max,
+        VMax "v_max": real("m/s", LIMIT) = planner.v_max, "Linear speed limit checked when planning, 0 = none";
+        OmegaMax "omega_max": real("rad/s", LIMIT) = planner.omega_max,
             "Angular speed limit checked when planning, 0 = none";
     }
     /// The measured pose PoseRegulator plans from and tracks with (its inputs).
     MEASURED_POSE: Pose {
-        X "x": real("m", Finite) = x, "Measured x of the axle centre";
-        Y "y": real("m", Finite) = y, "Measured y of the axle centre";
-        Theta "theta": real("rad", Finite, "deg") = theta, "Measured heading";
+        X "x": real("m", POSITION) = x, "Measured x of the axle centre";
+        Y "y": real("m", POSITION) = y, "Measured y of the axle centre";
+        Theta "theta": real("rad", ANGLE, "deg") = theta, "Measured heading";
     }
     /// The Unicycle's start pose.
     START_POSE: Pose {
-        X0 "x0": real("m", Finite) = x, "Initial x";
-        Y0 "y0": real("m", Finite) = y, "Initial y";
-        Theta0 "theta0": real("rad", Finite, "deg") = theta, "Initial heading";
+        X0 "x0": real("m", POSITION) = x, "Initial x";
+        Y0 "y0": real("m", POSITION) = y, "Initial y";
+        Theta0 "theta0": real("rad", ANGLE, "deg") = theta, "Initial heading";
     }
     /// The Unicycle's parameters, in the FMU's order.
     PLANT: Unicycle {
-        D1 "d1": real("m/s", Finite) = d1.offset, "Constant disturbance on v";
-        D2 "d2": real("rad/s", Finite) = d2.offset, "Constant disturbance on omega";
-        D1Amp "d1_amp": real("m/s", NonNegative) = d1.amplitude, "Amplitude of the sinusoid added to d1";
-        D1Freq "d1_freq": real("Hz", NonNegative) = d1.frequency, "Frequency of the sinusoid added to d1";
-        D2Amp "d2_amp": real("rad/s", NonNegative) = d2.amplitude, "Amplitude of the sinusoid added to d2";
-        D2Freq "d2_freq": real("Hz", NonNegative) = d2.frequency, "Frequency of the sinusoid added to d2";
-        SaturationV "v_max": real("m/s", NonNegative) = v_max, "Saturation of |v|, 0 = none";
-        SaturationOmega "omega_max": real("rad/s", NonNegative) = omega_max, "Saturation of |omega|, 0 = none";
+        D1 "d1": real("m/s", DISTURBANCE) = d1.offset, "Constant disturbance on v";
+        D2 "d2": real("rad/s", DISTURBANCE) = d2.offset, "Constant disturbance on omega";
+        D1Amp "d1_amp": real("m/s", AMPLITUDE) = d1.amplitude, "Amplitude of the sinusoid added to d1";
+        D1Freq "d1_freq": real("Hz", FREQUENCY) = d1.frequency, "Frequency of the sinusoid added to d1";
+        D2Amp "d2_amp": real("rad/s", AMPLITUDE) = d2.amplitude, "Amplitude of the sinusoid added to d2";
+        D2Freq "d2_freq": real("Hz", FREQUENCY) = d2.frequency, "Frequency of the sinusoid added to d2";
+        SaturationV "v_max": real("m/s", LIMIT) = v_max, "Saturation of |v|, 0 = none";
+        SaturationOmega "omega_max": real("rad/s", LIMIT) = omega_max, "Saturation of |omega|, 0 = none";
     }
     /// The native closed loop's time grid (the command line's run options).
     RUN: Scenario {
-        StartTime "start_time": real("s", Finite) = start_time, "Start time t0";
-        StopTime "stop_time": real("s", Finite) = stop_time, "Stop time";
-        StepSize "step_size": real("s", Positive) = step_size, "Control and communication step";
+        StartTime "start_time": real("s", TIME) = start_time, "Start time t0";
+        StopTime "stop_time": real("s", TIME) = stop_time, "Stop time";
+        StepSize "step_size": real("s", STEP) = step_size, "Control and communication step";
     }
     /// A push of the native closed loop.
     PUSH: Push {
-        PushStart "push start": real("s", Finite) = start, "When the push begins";
-        PushDuration "push duration": real("s", NonNegative) = duration, "How long it lasts";
-        PushVx "push_vx": real("m/s", Finite) = velocity.x, "World-frame push velocity, x";
-        PushVy "push_vy": real("m/s", Finite) = velocity.y, "World-frame push velocity, y";
+        PushStart "push start": real("s", TIME) = start, "When the push begins";
+        PushDuration "push duration": real("s", DURATION) = duration, "How long it lasts";
+        PushVx "push_vx": real("m/s", PUSH) = velocity.x, "World-frame push velocity, x";
+        PushVy "push_vy": real("m/s", PUSH) = velocity.y, "World-frame push velocity, y";
     }
 }
 
 impl Parameter {
-    /// The description users read: the meaning, the admitted choices or the open interval.
+    /// The description users read: the meaning, and the admitted choices or an open interval.
     pub fn description(self) -> String {
         let meaning = self.meaning();
         let range = match self.kind() {
             Kind::Choice { choices } => Some(describe(choices)),
-            Kind::Real { rule, .. } => rule.open_interval().map(String::from),
+            Kind::Real { unit, display_unit, rule } => rule.has_open_bound().then(|| rule.interval(unit, display_unit)),
         };
         match (meaning.is_empty(), range) {
             (_, None) => meaning.to_string(),
@@ -295,6 +319,14 @@ impl Parameter {
         match self.kind() {
             Kind::Real { rule, .. } => Some(rule),
             Kind::Choice { .. } => None,
+        }
+    }
+
+    /// What an admitted value is, for error messages: "a number in [0.0001, 100] m".
+    pub fn admitted(self) -> String {
+        match self.kind() {
+            Kind::Real { unit, display_unit, rule } => format!("a number in {}", rule.interval(unit, display_unit)),
+            Kind::Choice { choices } => format!("one of {}", describe(choices)),
         }
     }
 
@@ -316,9 +348,12 @@ mod tests {
     fn descriptions_state_choices_and_open_bounds() {
         assert_eq!(Parameter::Controller.description(), "Tracker: 1 PIC, 2 STC");
         assert_eq!(Parameter::TimeLaw.description(), "0 quintic, 1 linear");
-        assert_eq!(Parameter::L.description(), "Distance of the virtual point from the axle, > 0");
-        assert_eq!(Parameter::Kp.description(), "PIC proportional gain");
+        assert_eq!(Parameter::L.description(), "Distance of the virtual point from the axle");
+        assert_eq!(Parameter::Lookahead.description(), "Fraction of the path left where the slope error is taken, (0, 1)");
         assert_eq!(Parameter::Lookahead.rule().unwrap().bounds(), (Some(0.0), Some(1.0)));
+        assert_eq!(Parameter::PhiStep.admitted(), "a number in [0.1, 90] deg");
+        assert_eq!(Parameter::L.admitted(), "a number in [1e-4, 100] m");
+        assert_eq!(Parameter::XGoal.admitted(), "a number in [-1e6, 1e6] m");
     }
 
     #[test]
@@ -328,7 +363,7 @@ mod tests {
         assert_eq!(l.parse(&mut config, "0.2"), Ok(()));
         assert_eq!(config.l, 0.2);
         let e = l.set_real(&mut config, 0.0).unwrap_err();
-        assert_eq!(e.to_string(), "invalid parameter l = 0: it must be a finite number greater than 0");
+        assert_eq!(e.to_string(), "invalid parameter l = 0: it must be a number in [1e-4, 100] m");
         assert_eq!(config.l, 0.2, "a refused value changes nothing");
         assert!(matches!(l.parse(&mut config, "x"), Err(Error::NotANumber { .. })));
         let controller = &REGULATOR[0];

@@ -48,8 +48,14 @@ pub struct Unicycle {
     pub omega_max: f64,
 }
 
-/// Longest substep of the integrator used under time-varying disturbances (s).
+/// Longest substep of the integrator used under time-varying disturbances (s): 1 ms, and
+/// at most a 50th of the fastest disturbance's period.
 const MAX_SUBSTEP: f64 = 1e-3;
+const SUBSTEPS_PER_PERIOD: f64 = 50.0;
+/// The most substeps one step takes, which bounds its cost whatever h: a longer step
+/// (over 100 s at 1 ms) takes longer substeps, and RK4's error then grows like
+/// (2 pi f h / MAX_SUBSTEPS)^4.
+const MAX_SUBSTEPS: f64 = 1e5;
 
 impl Unicycle {
     pub fn validate(&self) -> Result<(), Error> {
@@ -64,7 +70,8 @@ impl Unicycle {
 
     /// The pose after holding command `w` and push velocity `push` (world frame) from
     /// time `t` for `h` seconds. Exact (a circular arc) for constant disturbances;
-    /// RK4 substeps of at most 1 ms otherwise.
+    /// RK4 substeps of at most 1 ms (and a 50th of a disturbance period) otherwise, at most
+    /// 1e5 of them.
     pub fn step(&self, pose: Pose, t: f64, h: f64, w: Command, push: Vec2) -> Pose {
         let w = self.saturate(w);
         if self.d1.is_constant() && self.d2.is_constant() {
@@ -72,7 +79,10 @@ impl Unicycle {
             let omega = w.omega + self.d2.offset;
             return arc(pose, v, omega, h, push);
         }
-        let n = (h / MAX_SUBSTEP).ceil().max(1.0) as usize;
+        let varying = |d: &Disturbance| if d.is_constant() { 0.0 } else { d.frequency };
+        let frequency = varying(&self.d1).max(varying(&self.d2));
+        let substep = MAX_SUBSTEP.min(1.0 / (SUBSTEPS_PER_PERIOD * frequency));
+        let n = (h / substep).ceil().clamp(1.0, MAX_SUBSTEPS) as usize;
         let dt = h / n as f64;
         let rate = |t: f64, p: [f64; 3]| -> [f64; 3] {
             let v = w.v + self.d1.at(t);

@@ -57,6 +57,11 @@ impl Config {
     }
 }
 
+/// Tracking errors beyond this (m) are clipped to it in the commands, and the integral
+/// states hold while they last: a pose sample far off the plan (a glitch, a jump) must
+/// not wind the integrals up for the rest of the run. (The paper's push peaks at 12 cm.)
+pub const MAX_CORRECTION: f64 = 1.0;
+
 /// The tracking quantities at one instant.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Tracking {
@@ -64,7 +69,10 @@ pub struct Tracking {
     pub z: Vec2,
     /// The reference z_d (m).
     pub z_d: Vec2,
+    /// What the tracker sees: e = z - z_d, clipped to MAX_CORRECTION.
     pub sample: Sample,
+    /// |z - z_d| exceeded MAX_CORRECTION.
+    pub clipped: bool,
 }
 
 /// A planned regulator with its tracker state.
@@ -93,7 +101,10 @@ impl Regulator {
     pub fn track(&self, t: f64, pose: &Pose) -> Tracking {
         let z = self.point.point(pose);
         let (z_d, z_d_dot) = self.reference.at(t);
-        Tracking { z, z_d, sample: Sample { theta: pose.theta, e: z - z_d, z_d_dot } }
+        let (e, distance) = (z - z_d, (z - z_d).norm());
+        let clipped = distance > MAX_CORRECTION;
+        let e = if clipped { e * (MAX_CORRECTION / distance) } else { e };
+        Tracking { z, z_d, sample: Sample { theta: pose.theta, e, z_d_dot }, clipped }
     }
 
     /// Commands for the tracking state; does not change the regulator.
@@ -101,9 +112,12 @@ impl Regulator {
         self.controller.output(&self.point, &tracking.sample)
     }
 
-    /// Advances the tracker over a step of `h` seconds that starts at `tracking`.
+    /// Advances the tracker over a step of `h` seconds that starts at `tracking`; the
+    /// integral states hold while the error is clipped.
     pub fn advance(&mut self, tracking: &Tracking, h: f64) {
-        self.controller.advance(&self.point, &tracking.sample, h);
+        if !tracking.clipped {
+            self.controller.advance(&self.point, &tracking.sample, h);
+        }
     }
 
     /// The chosen path.

@@ -156,7 +156,8 @@ fn parameters_json() -> Value {
                 v["display_unit"] = json!(display_unit);
                 v["min"] = json!(min);
                 v["max"] = json!(max);
-                v["open_interval"] = json!(rule.open_interval());
+                v["min_open"] = json!(rule.min_open);
+                v["max_open"] = json!(rule.max_open);
             }
             Kind::Choice { choices } => {
                 v["type"] = "Integer".into();

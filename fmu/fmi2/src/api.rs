@@ -7,7 +7,7 @@
 //! # Safety
 //! Every function here is `unsafe`: the caller (an FMI importer) passes a component
 //! from `instantiate::<M>` with the same `M`, not yet freed, and arrays at least as long
-//! as it says.
+//! as it says. FMU states need no such trust: an instance reads only those it handed out.
 
 #![allow(non_upper_case_globals)]
 // The safety contract, the same for every function, is stated once above.
@@ -15,7 +15,7 @@
 
 use crate::definition::Definition;
 use crate::ffi::*;
-use crate::instance::{Category, Instance, Outcome, Snapshot, State};
+use crate::instance::{Category, Instance, Outcome, State};
 use crate::states::Function;
 use crate::{Model, Severity};
 use std::any::Any;
@@ -102,12 +102,6 @@ unsafe fn text<'a>(s: fmi2String) -> Option<&'a str> {
 unsafe fn out<'a, T>(p: *mut T) -> Result<&'a mut T, String> {
     // SAFETY: a non-null out-pointer points to writable memory (the safety contract).
     unsafe { p.as_mut() }.ok_or_else(|| "the result pointer is null".to_string())
-}
-
-/// An FMU state handed out by `store`.
-unsafe fn snapshot<'a, M: Model>(state: fmi2FMUstate) -> Result<&'a Snapshot<M>, String> {
-    // SAFETY: a non-null FMU state comes from `store` for this model (the safety contract).
-    unsafe { (state as *const Snapshot<M>).as_ref() }.ok_or_else(|| "the FMU state is null".to_string())
 }
 
 pub fn types_platform() -> *const c_char {
@@ -319,31 +313,22 @@ pub unsafe fn set_string<M: Model>(
     unsafe { call::<M>(c, Function::SetString, |i| i.no_variables_of("String", slice(vr, n)?)) }
 }
 
-/// Puts a snapshot into the importer's slot: a state it passes back is overwritten in
-/// place (FMI 2.0 section 2.1.8), a null one gets a new allocation.
-unsafe fn store<M: Model>(slot: &mut fmi2FMUstate, snapshot: Snapshot<M>) {
-    // SAFETY: a non-null slot holds a state `store` allocated for this model.
-    match unsafe { (*slot as *mut Snapshot<M>).as_mut() } {
-        Some(existing) => *existing = snapshot,
-        None => *slot = Box::into_raw(Box::new(snapshot)) as fmi2FMUstate,
-    }
-}
-
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: the safety contract covers c and the state slot.
     unsafe {
         call::<M>(c, Function::GetFMUstate, |i| {
-            store(out(state)?, i.now.clone());
+            let snapshot = i.now.clone();
+            i.save(out(state)?, snapshot)?;
             Ok(fmi2OK)
         })
     }
 }
 
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    // SAFETY: the safety contract covers c and the state.
+    // SAFETY: the safety contract covers c; the state is only read if this instance made it.
     unsafe {
         call::<M>(c, Function::SetFMUstate, |i| {
-            i.now = snapshot::<M>(state)?.clone();
+            i.now = i.saved(state)?.clone();
             Ok(fmi2OK)
         })
     }
@@ -352,27 +337,18 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: the safety contract covers c and the state slot.
     unsafe {
-        call::<M>(c, Function::FreeFMUstate, |_| {
-            let slot = out(state)?;
-            if !slot.is_null() {
-                // SAFETY: a non-null state came from `store`'s Box and is freed once.
-                drop(Box::from_raw(*slot as *mut Snapshot<M>));
-                *slot = ptr::null_mut();
-            }
+        call::<M>(c, Function::FreeFMUstate, |i| {
+            i.release(out(state)?)?;
             Ok(fmi2OK)
         })
     }
 }
 
-pub unsafe fn serialized_fmu_state_size<M: Model>(
-    c: fmi2Component,
-    state: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
-    // SAFETY: the safety contract covers c, the state and the size pointer.
+pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+    // SAFETY: the safety contract covers c and the size pointer.
     unsafe {
         call::<M>(c, Function::SerializedFMUstateSize, |i| {
-            *out(size)? = i.serialize_state(snapshot::<M>(state)?)?.len();
+            *out(size)? = i.serialize_state(i.saved(state)?)?.len();
             Ok(fmi2OK)
         })
     }
@@ -384,10 +360,10 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     bytes: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    // SAFETY: the safety contract covers c, the state and the buffer of size bytes.
+    // SAFETY: the safety contract covers c and the buffer of size bytes.
     unsafe {
         call::<M>(c, Function::SerializeFMUstate, |i| {
-            let data = i.serialize_state(snapshot::<M>(state)?)?;
+            let data = i.serialize_state(i.saved(state)?)?;
             if data.len() != size {
                 return Err(format!("the buffer holds {size} bytes, the state needs {}", data.len()).into());
             }
@@ -407,7 +383,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     unsafe {
         call::<M>(c, Function::DeSerializeFMUstate, |i| {
             let snapshot = i.deserialize_state(slice(bytes as *const u8, size)?)?;
-            store(out(state)?, snapshot);
+            i.save(out(state)?, snapshot)?;
             Ok(fmi2OK)
         })
     }

@@ -7,6 +7,7 @@ use crate::ffi::*;
 use crate::variables::{Access, Role, Variable};
 use crate::{Failure, Model, Phase, Severity};
 use serde::{Deserialize, Serialize};
+use std::collections::HashSet;
 use std::ffi::{CStr, CString};
 use std::fmt;
 
@@ -166,6 +167,18 @@ pub(crate) struct Instance<M: Model> {
     pub(crate) emitter: Emitter,
     pub(crate) definition: &'static Definition<M>,
     pub(crate) now: Snapshot<M>,
+    /// The FMU states this instance handed out and has not freed: only these are read,
+    /// and fmi2FreeInstance frees those the importer forgot.
+    states: HashSet<usize>,
+}
+
+impl<M: Model> Drop for Instance<M> {
+    fn drop(&mut self) {
+        for &state in &self.states {
+            // SAFETY: every registered state is a live Box<Snapshot<M>> of this instance.
+            drop(unsafe { Box::from_raw(state as *mut Snapshot<M>) });
+        }
+    }
 }
 
 /// Relative tolerance on communication points.
@@ -208,7 +221,7 @@ impl<M: Model> Instance<M> {
             enabled[Category::Events as usize] = false;
             enabled[Category::All as usize] = false;
         }
-        Instance { emitter: Emitter { name, callbacks, enabled }, definition, now: Snapshot::fresh() }
+        Instance { emitter: Emitter { name, callbacks, enabled }, definition, now: Snapshot::fresh(), states: HashSet::new() }
     }
 
     /// Runs a model call with a log; fmi2Warning if the model warned.
@@ -237,8 +250,8 @@ impl<M: Model> Instance<M> {
             return Err(format!("start time {start} is not a finite number").into());
         }
         if let Some(stop) = stop {
-            if stop.is_nan() || stop < start {
-                return Err(format!("stop time {stop} is before the start time {start}").into());
+            if !(stop.is_finite() && stop >= start) {
+                return Err(format!("stop time {stop} is not a finite time at or after the start time {start}").into());
             }
         }
         (self.now.start_time, self.now.time, self.now.stop_time) = (start, start, stop);
@@ -281,8 +294,23 @@ impl<M: Model> Instance<M> {
         }
         let time = self.now.time;
         let status = self.with_log(|m, log| m.calculate(time, phase, log))?;
+        self.check_finite(&self.now.model)?;
         self.now.dirty = false;
         Ok(status)
+    }
+
+    /// Every Real variable of `model` is finite; a model that ran out of range is an error
+    /// naming the variable, never a NaN or an infinity returned with fmi2OK.
+    fn check_finite(&self, model: &M) -> Result<(), String> {
+        for v in &self.definition.table {
+            if let Access::Real { get, .. } = &v.access {
+                let value = get(model);
+                if !value.is_finite() {
+                    return Err(format!("'{}' would be {value}: the model left its admitted range", v.name));
+                }
+            }
+        }
+        Ok(())
     }
 
     fn variable(&self, vr: fmi2ValueReference) -> Result<&'static Variable<M>, String> {
@@ -365,6 +393,9 @@ impl<M: Model> Instance<M> {
         if !(h > 0.0 && h.is_finite()) {
             return Err(format!("communication step size {h} must be a positive finite number").into());
         }
+        if !(t.is_finite() && (t + h).is_finite()) {
+            return Err(format!("communication point {t} with step {h} is not a finite time").into());
+        }
         if !close(t, self.now.time) {
             return Err(format!("communication point {t} is not the instance's time {}", self.now.time).into());
         }
@@ -375,6 +406,7 @@ impl<M: Model> Instance<M> {
         }
         let calculated = self.refresh()?;
         let stepped = self.with_log(|m, log| m.do_step(t, h, log))?;
+        self.check_finite(&self.now.model)?;
         let steps = match self.now.uniform {
             Some((step, n)) if step == h => Some(n + 1),
             None if t == self.now.start_time => Some(1),
@@ -400,21 +432,97 @@ impl<M: Model> Instance<M> {
         self.emitter.emit(category, message);
     }
 
-    // FMU state: a full copy of the snapshot; serialized with a header naming this FMU.
+    /// The snapshot behind a state this instance handed out.
+    pub fn saved(&self, state: fmi2FMUstate) -> Result<&Snapshot<M>, String> {
+        if state.is_null() {
+            return Err("the FMU state is null".into());
+        }
+        if !self.states.contains(&(state as usize)) {
+            return Err("the FMU state was not handed out by this instance, or was freed".into());
+        }
+        // SAFETY: registered states are live Box<Snapshot<M>>s of this instance.
+        Ok(unsafe { &*(state as *const Snapshot<M>) })
+    }
+
+    /// Puts a snapshot into the importer's slot: a state it passes back is overwritten in
+    /// place (FMI 2.0 section 2.1.8), a null one gets a new allocation.
+    pub fn save(&mut self, slot: &mut fmi2FMUstate, snapshot: Snapshot<M>) -> Result<(), String> {
+        if slot.is_null() {
+            let state = Box::into_raw(Box::new(snapshot));
+            self.states.insert(state as usize);
+            *slot = state as fmi2FMUstate;
+        } else {
+            self.saved(*slot)?;
+            // SAFETY: `saved` found it registered: a live Box<Snapshot<M>> of this instance.
+            unsafe { *(*slot as *mut Snapshot<M>) = snapshot };
+        }
+        Ok(())
+    }
+
+    /// Frees a state and empties the slot.
+    pub fn release(&mut self, slot: &mut fmi2FMUstate) -> Result<(), String> {
+        if !slot.is_null() {
+            self.saved(*slot)?;
+            self.states.remove(&(*slot as usize));
+            // SAFETY: registered, so a live Box<Snapshot<M>>; unregistered now, freed once.
+            drop(unsafe { Box::from_raw(*slot as *mut Snapshot<M>) });
+            *slot = std::ptr::null_mut();
+        }
+        Ok(())
+    }
+
+    // Serialized FMU state: a header (magic, layout version, model name, GUID), then the
+    // snapshot; decoding checks the header, the length and every value.
     const MAGIC: &'static [u8; 8] = b"FMI2STAT";
+    const LAYOUT: u8 = 1;
+
+    fn header(&self) -> Vec<u8> {
+        let mut bytes = Self::MAGIC.to_vec();
+        bytes.push(Self::LAYOUT);
+        for part in [M::NAME, self.definition.guid()] {
+            bytes.push(part.len() as u8);
+            bytes.extend_from_slice(part.as_bytes());
+        }
+        bytes
+    }
 
     pub fn serialize_state(&self, snapshot: &Snapshot<M>) -> Result<Vec<u8>, String> {
-        let mut bytes = Self::MAGIC.to_vec();
-        bytes.extend_from_slice(self.definition.guid().as_bytes());
-        postcard::to_extend(snapshot, bytes).map_err(|e| format!("cannot serialize the FMU state: {e}"))
+        postcard::to_extend(snapshot, self.header()).map_err(|e| format!("cannot serialize the FMU state: {e}"))
     }
 
     pub fn deserialize_state(&self, bytes: &[u8]) -> Result<Snapshot<M>, String> {
-        let guid = self.definition.guid().as_bytes();
-        let header = Self::MAGIC.len() + guid.len();
-        if bytes.len() < header || &bytes[..8] != Self::MAGIC || &bytes[8..header] != guid {
-            return Err("the serialized state does not belong to this FMU (wrong header or GUID)".into());
+        let header = self.header();
+        let body = bytes.strip_prefix(header.as_slice()).ok_or_else(|| {
+            format!("the serialized state does not belong to this FMU ({} {}, layout {})", M::NAME, self.definition.guid(), Self::LAYOUT)
+        })?;
+        let (snapshot, rest): (Snapshot<M>, _) =
+            postcard::take_from_bytes(body).map_err(|e| format!("the serialized state is corrupt: {e}"))?;
+        if !rest.is_empty() {
+            return Err(format!("the serialized state has {} bytes more than its content", rest.len()));
         }
-        postcard::from_bytes(&bytes[header..]).map_err(|e| format!("the serialized state is corrupt: {e}"))
+        self.validate(&snapshot).map_err(|e| format!("the serialized state is refused: {e}"))?;
+        Ok(snapshot)
+    }
+
+    /// A decoded state passes the rules fmi2Set* and the layer apply: a phase the layer may
+    /// enter, finite times, and every variable's value admitted by its setter.
+    fn validate(&self, snapshot: &Snapshot<M>) -> Result<(), String> {
+        if snapshot.state == State::Fatal {
+            return Err("it records a fatal error".into());
+        }
+        let times = [snapshot.time, snapshot.start_time, snapshot.stop_time.unwrap_or(0.0)];
+        if times.iter().any(|t| !t.is_finite()) || snapshot.uniform.is_some_and(|(h, _)| !(h > 0.0 && h.is_finite())) {
+            return Err("its times are not finite".into());
+        }
+        for v in &self.definition.table {
+            let mut trial = snapshot.model.clone();
+            let result = match &v.access {
+                Access::Real { get, set: Some(set), .. } => set(&mut trial, get(&snapshot.model)).map_err(|e| e.to_string()),
+                Access::Integer { get, set: Some(set), .. } => set(&mut trial, get(&snapshot.model)).map_err(|e| e.to_string()),
+                _ => Ok(()),
+            };
+            result.map_err(|e| format!("'{}': {e}", v.name))?;
+        }
+        self.check_finite(&snapshot.model)
     }
 }

@@ -398,3 +398,134 @@ misuse!(a_setter_on_an_output, "an output cannot be set", {
 misuse!(display_unit_without_unit, "a display unit needs a Real with a unit", {
     V::output("y", "").real_output("", |m: &Toy| m.y).display_unit("deg")
 });
+
+#[test]
+fn a_non_finite_result_is_an_error_naming_the_variable() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        let c = initialized(&cb, false);
+        assert_eq!(set_real(c, 2, 1e308), fmi2OK);
+        assert_eq!(get_real(c, 3).0, fmi2Error, "gain 2 * u 1e308 overflows");
+        assert!(rec.contains(fmi2Error, "logStatusError", "fmi2GetReal: 'y' would be inf"), "{:?}", rec.messages);
+        api::free_instance::<Toy>(c);
+    }
+}
+
+#[test]
+fn non_finite_times_are_refused() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        for (t, h) in [(f64::INFINITY, 0.1), (f64::NAN, 0.1), (0.0, f64::INFINITY), (f64::MAX, f64::MAX)] {
+            let c = instance(&cb, false);
+            assert_eq!(api::setup_experiment::<Toy>(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+            api::enter_initialization_mode::<Toy>(c);
+            api::exit_initialization_mode::<Toy>(c);
+            assert_eq!(api::do_step::<Toy>(c, t, h, 1), fmi2Error, "t = {t}, h = {h}");
+            api::free_instance::<Toy>(c);
+        }
+        let c = instance(&cb, false);
+        assert_eq!(api::setup_experiment::<Toy>(c, 0, 0.0, 0.0, 1, f64::INFINITY), fmi2Error);
+        api::free_instance::<Toy>(c);
+    }
+}
+
+/// A serialized state of `c` after one step.
+unsafe fn serialized(c: fmi2Component) -> Vec<c_char> {
+    let mut state: fmi2FMUstate = ptr::null_mut();
+    assert_eq!(api::get_fmu_state::<Toy>(c, &mut state), fmi2OK);
+    let mut size = 0;
+    assert_eq!(api::serialized_fmu_state_size::<Toy>(c, state, &mut size), fmi2OK);
+    let mut bytes = vec![0 as c_char; size];
+    assert_eq!(api::serialize_fmu_state::<Toy>(c, state, bytes.as_mut_ptr(), size), fmi2OK);
+    assert_eq!(api::free_fmu_state::<Toy>(c, &mut state), fmi2OK);
+    bytes
+}
+
+#[test]
+fn fmu_states_are_checked() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        let c = initialized(&cb, false);
+        let other = initialized(&cb, false);
+        let mut theirs: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(api::get_fmu_state::<Toy>(other, &mut theirs), fmi2OK);
+        assert_eq!(api::set_fmu_state::<Toy>(c, theirs), fmi2Error, "another instance's state");
+        assert!(rec.contains(fmi2Error, "logStatusError", "was not handed out by this instance"));
+        api::reset::<Toy>(c);
+        let bogus = 0x1234usize as fmi2FMUstate;
+        assert_eq!(api::set_fmu_state::<Toy>(c, bogus), fmi2Error, "a made-up pointer is never read");
+        api::reset::<Toy>(c);
+        let mut mine: fmi2FMUstate = ptr::null_mut();
+        api::get_fmu_state::<Toy>(c, &mut mine);
+        let freed = mine;
+        assert_eq!(api::free_fmu_state::<Toy>(c, &mut mine), fmi2OK);
+        assert_eq!(api::set_fmu_state::<Toy>(c, freed), fmi2Error, "a freed state");
+        api::reset::<Toy>(c);
+
+        api::setup_experiment::<Toy>(c, 0, 0.0, 0.0, 0, 0.0);
+        api::enter_initialization_mode::<Toy>(c);
+        api::exit_initialization_mode::<Toy>(c);
+        let bytes = serialized(c);
+        let mut restored: fmi2FMUstate = ptr::null_mut();
+        let mut longer = bytes.clone();
+        longer.push(0);
+        assert_eq!(api::deserialize_fmu_state::<Toy>(c, longer.as_ptr(), longer.len(), &mut restored), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "1 bytes more than its content"), "{:?}", rec.messages);
+        api::reset::<Toy>(c);
+        let shorter = &bytes[..bytes.len() - 1];
+        assert_eq!(api::deserialize_fmu_state::<Toy>(c, shorter.as_ptr(), shorter.len(), &mut restored), fmi2Error);
+        api::reset::<Toy>(c);
+        // the last bytes are the snapshot's tail: flip every byte in turn; each result is
+        // refused or a state whose values pass every check
+        for i in 0..bytes.len() {
+            let mut mutated = bytes.clone();
+            mutated[i] ^= 0x5a;
+            let status = api::deserialize_fmu_state::<Toy>(c, mutated.as_ptr(), mutated.len(), &mut restored);
+            if status == fmi2OK {
+                assert_eq!(api::set_fmu_state::<Toy>(c, restored), fmi2OK);
+                let (status, y) = get_real(c, 3);
+                assert!(status == fmi2Error || y.is_finite(), "byte {i}");
+            }
+            api::reset::<Toy>(c);
+        }
+        api::free_fmu_state::<Toy>(c, &mut restored);
+        // states the importer forgets are freed with the instance (valgrind checks it)
+        let mut forgotten: fmi2FMUstate = ptr::null_mut();
+        api::get_fmu_state::<Toy>(c, &mut forgotten);
+        api::free_instance::<Toy>(c);
+        api::free_fmu_state::<Toy>(other, &mut theirs);
+        api::free_instance::<Toy>(other);
+    }
+}
+
+#[test]
+fn a_state_recording_a_fatal_error_is_refused() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        let c = initialized(&cb, false);
+        let bytes = serialized(c);
+        // the state is the snapshot's second field, a one-byte variant index after the model
+        let fatal = fmi2_export::State::Fatal as u8;
+        let step_complete = fmi2_export::State::StepComplete as u8;
+        let found = (0..bytes.len()).filter(|&i| bytes[i] as u8 == step_complete).collect::<Vec<_>>();
+        let mut refused = 0;
+        for i in found {
+            let mut mutated = bytes.clone();
+            mutated[i] = fatal as c_char;
+            let mut restored: fmi2FMUstate = ptr::null_mut();
+            if api::deserialize_fmu_state::<Toy>(c, mutated.as_ptr(), mutated.len(), &mut restored) == fmi2Error {
+                refused += 1;
+                api::reset::<Toy>(c);
+            } else {
+                api::free_fmu_state::<Toy>(c, &mut restored);
+            }
+        }
+        assert!(rec.contains(fmi2Error, "logStatusError", "it records a fatal error"), "{:?}", rec.messages);
+        assert!(refused > 0);
+        api::free_instance::<Toy>(c);
+    }
+}

@@ -8,7 +8,7 @@ use fmi2_export::{export_fmi2, Experiment, Failure, Log, Model, Outcome, Phase, 
 use posereg::codes::describe;
 use posereg::geometry::wrap;
 use posereg::parameters::{MEASURED_POSE, REGULATOR};
-use posereg::regulator::Tracking;
+use posereg::regulator::{Tracking, MAX_CORRECTION};
 use posereg::{plan, Command, Config, Direction, Enumeration, Family, Pose, Regulator};
 use posereg_fmi::{variables, Causality, UNITS};
 use serde::{Deserialize, Serialize};
@@ -176,6 +176,13 @@ impl Model for PoseRegulator {
                 }
             },
         };
+        if let Some(t) = self.out.tracking.filter(|t| t.clipped) {
+            log.warning(format_args!(
+                "at t = {time} s the controlled point is {:.3e} m from the reference: the correction is clipped \
+                 to {MAX_CORRECTION} m and the integral state holds (a pose input far off the plan?)",
+                (t.z - t.z_d).norm()
+            ));
+        }
         Ok(())
     }
 
