@@ -2,7 +2,10 @@
 //! - `cargo xtask fmu`: release libraries packed into target/fmu/PoseRegulator.fmu and Unicycle.fmu;
 //! - `cargo xtask demo`: the FMUs, the Python venv, then the default closed loop through the packed FMUs;
 //! - `cargo xtask test`: every Rust test, the FMUs, the venv, every Python test;
-//! - `cargo xtask results`: the README's results table, regenerated from fresh runs.
+//! - `cargo xtask results`: the README's results table, regenerated from fresh runs;
+//! - `cargo xtask fuzz [CALLS]`: the FMUs, then the seeded fuzzer with CALLS calls (default 1 000 000);
+//! - `cargo xtask valgrind`: the FMUs, then a C master's closed loop and 1000 instantiate/free
+//!   cycles under valgrind memcheck (0 errors, 0 bytes definitely lost).
 
 use std::fs;
 use std::io::Write;
@@ -128,14 +131,77 @@ fn test() -> Result {
     let started = Instant::now();
     run(cargo().args(["test", "--workspace", "--release"]))?;
     run(cargo().args(["build", "--release", "-p", "posereg-cli"]))?; // the Python tests compare with it
-    fmu()?;
+    let fmus = fmu()?;
     let python = venv()?;
     run(Command::new(python)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/python"])
         .env("POSEREG_TARGET_DIR", target_dir())
         .current_dir(root()))?;
+    if Command::new("valgrind").arg("--version").output().is_ok_and(|o| o.status.success()) {
+        valgrind(&fmus)?;
+    } else {
+        println!("note: valgrind is not installed, so the memory check did not run (.ci/run installs it)");
+    }
     println!("cargo xtask test: all passed in {:.0} s", started.elapsed().as_secs_f64());
     Ok(())
+}
+
+/// The libraries inside the packed FMUs, extracted to `dir`.
+fn unpack_libraries(fmus: &[PathBuf], dir: &Path) -> Result<Vec<PathBuf>> {
+    fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    let mut libraries = Vec::new();
+    for fmu in fmus {
+        let id = fmu.file_stem().and_then(|s| s.to_str()).ok_or("an FMU without a name")?;
+        let file = fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+        let mut archive = zip::ZipArchive::new(file).map_err(|e| e.to_string())?;
+        let mut entry = archive.by_name(&format!("binaries/linux64/{id}.so")).map_err(|e| e.to_string())?;
+        let path = dir.join(format!("{id}.so"));
+        let mut out = fs::File::create(&path).map_err(|e| e.to_string())?;
+        std::io::copy(&mut entry, &mut out).map_err(|e| e.to_string())?;
+        libraries.push(path);
+    }
+    Ok(libraries)
+}
+
+/// The C master of tests/c under valgrind memcheck, on the packed FMUs' libraries.
+fn valgrind(fmus: &[PathBuf]) -> Result {
+    let dir = target_dir().join("valgrind");
+    let mut libraries = unpack_libraries(fmus, &dir)?;
+    libraries.sort(); // PoseRegulator, Unicycle: the master's argument order
+    let master = dir.join("master");
+    run(Command::new(std::env::var("CC").unwrap_or_else(|_| "cc".into()))
+        .args(["-O1", "-g", "-Wall", "-Wextra", "-Werror", "-o"])
+        .arg(&master)
+        .arg(root().join("tests/c/master.c"))
+        .args(["-ldl", "-lm"]))?;
+    let out = Command::new("valgrind")
+        .args(["--error-exitcode=1", "--leak-check=full", "--errors-for-leak-kinds=definite"])
+        .arg(&master)
+        .args(&libraries)
+        .output()
+        .map_err(|e| format!("cannot run valgrind: {e}"))?;
+    let report = String::from_utf8_lossy(&out.stderr);
+    let lines = |key: &str| report.lines().filter(|l| l.contains(key)).map(|l| l.trim().to_string()).collect::<Vec<_>>();
+    print!("{}", String::from_utf8_lossy(&out.stdout));
+    for line in lines("ERROR SUMMARY").iter().chain(&lines("definitely lost")).chain(&lines("in use at exit")) {
+        println!("valgrind: {line}");
+    }
+    if !out.status.success() || !report.contains("definitely lost: 0 bytes") && report.contains("definitely lost") {
+        return Err(format!("valgrind found memory errors or leaks:\n{report}"));
+    }
+    Ok(())
+}
+
+/// The fuzzer test with more calls.
+fn fuzz(calls: &str) -> Result {
+    calls.parse::<u64>().map_err(|_| format!("fuzz: '{calls}' is not a number of calls"))?;
+    fmu()?;
+    let python = venv()?;
+    run(Command::new(python)
+        .args(["-m", "pytest", "-q", "-s", "-p", "no:cacheprovider", "tests/python/test_fuzz.py"])
+        .env("POSEREG_TARGET_DIR", target_dir())
+        .env("POSEREG_FUZZ_CALLS", calls)
+        .current_dir(root()))
 }
 
 /// Rewrites the README's results table from fresh runs of the paper's scenarios.
@@ -158,7 +224,9 @@ fn main() -> ExitCode {
         Some("demo") => demo(),
         Some("test") => test(),
         Some("results") => results(),
-        _ => Err("usage: cargo xtask (fmu | demo | test | results)".to_string()),
+        Some("fuzz") => fuzz(args.get(1).map_or("1000000", String::as_str)),
+        Some("valgrind") => fmu().and_then(|fmus| valgrind(&fmus)),
+        _ => Err("usage: cargo xtask (fmu | demo | test | results | fuzz [CALLS] | valgrind)".to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -22,9 +22,10 @@ use std::any::Any;
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
+use std::sync::Arc;
 
-/// The model's definition, built on first use (`export_fmi2!` keeps it in a `OnceLock`).
-pub type DefinitionFn<M> = fn() -> &'static Result<Definition<M>, String>;
+/// The model's definition, built on first use (`export_fmi2!` keeps it in a `Slot`).
+pub type DefinitionFn<M> = fn() -> Result<Arc<Definition<M>>, String>;
 
 fn panic_text(payload: &(dyn Any + Send)) -> String {
     payload
@@ -112,9 +113,11 @@ pub fn version() -> *const c_char {
     c"2.0".as_ptr()
 }
 
-/// The model description XML as a C string, or null if the table is inconsistent.
+/// The model description XML as a C string, valid while the library is loaded, or null
+/// if the table is inconsistent.
 pub fn description_xml<M: Model>(definition: DefinitionFn<M>) -> *const c_char {
     match catch_unwind(definition) {
+        // the slot keeps the definition, and so the string, until the library is unloaded
         Ok(Ok(d)) => d.xml.as_ptr(),
         _ => ptr::null(),
     }
@@ -151,8 +154,8 @@ pub unsafe fn instantiate<M: Model>(
         if fmu_type != fmi2CoSimulation {
             return Err(format!("{}: this FMU supports co-simulation only (fmuType {fmu_type})", M::NAME));
         }
-        let definition = definition().as_ref().map_err(|e| format!("{}: inconsistent variable table: {e}", M::NAME))?;
-        let (given, own) = (given.unwrap_or(""), definition.guid());
+        let definition = definition().map_err(|e| format!("{}: inconsistent variable table: {e}", M::NAME))?;
+        let (given, own) = (given.unwrap_or(""), definition.guid().to_string());
         if given != own {
             return Err(format!(
                 "GUID mismatch: the importer expects {given} but this binary of {} is {own}; \

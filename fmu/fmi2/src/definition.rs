@@ -10,6 +10,7 @@ use model_description::{
     Unknowns, Variability, VariableType,
 };
 use std::ffi::CString;
+use std::sync::{Arc, Mutex};
 
 /// The time range a master runs by default.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -70,6 +71,34 @@ impl<M: Model> Definition<M> {
 
     pub fn xml(&self) -> &str {
         self.xml.to_str().unwrap_or_default()
+    }
+}
+
+/// Where `export_fmi2!` keeps a model's definition: built on first use and shared by
+/// the instances; emptied when the library is unloaded, so that a master that loads and
+/// unloads the FMU leaks nothing.
+pub struct Slot<M: Model>(Mutex<Option<Arc<Definition<M>>>>);
+
+impl<M: Model> Slot<M> {
+    #[allow(clippy::new_without_default)] // a static needs a const constructor
+    pub const fn new() -> Self {
+        Slot(Mutex::new(None))
+    }
+
+    /// The definition, built now if this is its first use.
+    pub fn get(&self) -> Result<Arc<Definition<M>>, String> {
+        let mut slot = self.0.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        if let Some(d) = slot.as_ref() {
+            return Ok(Arc::clone(d));
+        }
+        let d = Arc::new(Definition::build()?);
+        *slot = Some(Arc::clone(&d));
+        Ok(d)
+    }
+
+    /// Drops the definition (the instances keep theirs alive).
+    pub fn clear(&self) {
+        self.0.lock().unwrap_or_else(|poisoned| poisoned.into_inner()).take();
     }
 }
 

@@ -7,18 +7,28 @@
 macro_rules! export_fmi2 {
     ($model:ty) => {
         #[deny(unsafe_op_in_unsafe_fn)]
-        mod fmi2_exports {
+        pub mod fmi2_exports {
             use super::*;
             use std::ffi::c_char;
-            use std::sync::OnceLock;
             use $crate as api;
             use $crate::ffi::*;
             type M = $model;
 
-            static DEFINITION: OnceLock<Result<api::Definition<M>, String>> = OnceLock::new();
+            static DEFINITION: api::Slot<M> = api::Slot::new();
 
-            fn definition() -> &'static Result<api::Definition<M>, String> {
-                DEFINITION.get_or_init(api::Definition::build)
+            pub fn definition() -> Result<std::sync::Arc<api::Definition<M>>, String> {
+                DEFINITION.get()
+            }
+
+            /// Run by the dynamic loader when the library is unloaded (ELF platforms).
+            #[cfg(any(target_os = "linux", target_os = "android", target_os = "freebsd"))]
+            #[used]
+            #[link_section = ".fini_array"]
+            static TEARDOWN: extern "C" fn() = teardown;
+
+            #[cfg(any(target_os = "linux", target_os = "android", target_os = "freebsd"))]
+            extern "C" fn teardown() {
+                DEFINITION.clear();
             }
 
             /// The model description XML, NUL-terminated; null if the table is inconsistent.

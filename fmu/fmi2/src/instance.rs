@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use std::ffi::{CStr, CString};
 use std::fmt;
+use std::sync::Arc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum State {
@@ -165,7 +166,7 @@ impl<M: Model> Snapshot<M> {
 
 pub(crate) struct Instance<M: Model> {
     pub(crate) emitter: Emitter,
-    pub(crate) definition: &'static Definition<M>,
+    pub(crate) definition: Arc<Definition<M>>,
     pub(crate) now: Snapshot<M>,
     /// The FMU states this instance handed out and has not freed: only these are read,
     /// and fmi2FreeInstance frees those the importer forgot.
@@ -213,7 +214,7 @@ impl<M: Model> Instance<M> {
         name: CString,
         callbacks: fmi2CallbackFunctions,
         logging_on: bool,
-        definition: &'static Definition<M>,
+        definition: Arc<Definition<M>>,
     ) -> Self {
         let mut enabled = [true; 7];
         if !logging_on {
@@ -313,8 +314,10 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    fn variable(&self, vr: fmi2ValueReference) -> Result<&'static Variable<M>, String> {
-        self.definition.table.get(vr as usize).ok_or_else(|| format!("no variable has value reference {vr}"))
+    /// The variable of a value reference (in a definition the caller holds while it
+    /// changes the model).
+    fn variable(definition: &Definition<M>, vr: fmi2ValueReference) -> Result<&Variable<M>, String> {
+        definition.table.get(vr as usize).ok_or_else(|| format!("no variable has value reference {vr}"))
     }
 
     fn mismatch(v: &Variable<M>, vr: fmi2ValueReference, wanted: &str) -> String {
@@ -325,7 +328,7 @@ impl<M: Model> Instance<M> {
     fn read<T>(&mut self, vrs: &[fmi2ValueReference], values: &mut [T], wanted: &str, pick: Pick<M, T>) -> Outcome {
         let status = self.refresh()?;
         for (&vr, value) in vrs.iter().zip(values) {
-            let v = self.variable(vr)?;
+            let v = Self::variable(&self.definition, vr)?;
             let get = pick(&v.access).ok_or_else(|| Self::mismatch(v, vr, wanted))?;
             *value = get(&self.now.model);
         }
@@ -340,8 +343,9 @@ impl<M: Model> Instance<M> {
         wanted: &str,
         apply: Apply<M, T>,
     ) -> Outcome {
+        let definition = Arc::clone(&self.definition);
         for (&vr, &value) in vrs.iter().zip(values) {
-            let v = self.variable(vr)?;
+            let v = Self::variable(&definition, vr)?;
             settable(v, self.now.state)?;
             apply(&v.access, &mut self.now.model, value)
                 .ok_or_else(|| Self::mismatch(v, vr, wanted))?
@@ -385,7 +389,7 @@ impl<M: Model> Instance<M> {
     pub fn no_variables_of(&mut self, type_name: &str, vrs: &[fmi2ValueReference]) -> Outcome {
         match vrs.first() {
             None => Ok(fmi2OK),
-            Some(&vr) => Err(Self::mismatch(self.variable(vr)?, vr, type_name).into()),
+            Some(&vr) => Err(Self::mismatch(Self::variable(&self.definition, vr)?, vr, type_name).into()),
         }
     }
 

@@ -21,7 +21,7 @@ pub mod states;
 pub mod variables;
 
 pub use api::*;
-pub use definition::{Capabilities, Definition, Experiment, UnitSpec};
+pub use definition::{Capabilities, Definition, Experiment, Slot, UnitSpec};
 pub use instance::{Log, State};
 pub use variables::Variable;
 

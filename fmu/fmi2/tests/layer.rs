@@ -111,13 +111,14 @@ fn callbacks(recorder: &mut Recorder) -> fmi2CallbackFunctions {
     }
 }
 
-fn definition() -> &'static Result<Definition<Toy>, String> {
-    static DEFINITION: std::sync::OnceLock<Result<Definition<Toy>, String>> = std::sync::OnceLock::new();
-    DEFINITION.get_or_init(Definition::build)
+static DEFINITION: api::Slot<Toy> = api::Slot::new();
+
+fn definition() -> Result<std::sync::Arc<Definition<Toy>>, String> {
+    DEFINITION.get()
 }
 
 fn guid() -> CString {
-    CString::new(definition().as_ref().unwrap().guid()).unwrap()
+    CString::new(definition().unwrap().guid()).unwrap()
 }
 
 unsafe fn instance(cb: &fmi2CallbackFunctions, logging_on: bool) -> fmi2Component {
@@ -315,17 +316,18 @@ fn fmu_state_round_trips_through_bytes() {
 
 #[test]
 fn the_description_comes_from_the_table() {
-    let xml = definition().as_ref().unwrap().xml();
+    let definition = definition().unwrap();
+    let xml = definition.xml();
     assert!(xml.contains(r#"<ScalarVariable name="mode" valueReference="1" description="0 or 1" causality="parameter" variability="fixed" initial="exact">"#));
     assert!(xml.contains(r#"<Integer min="0" max="1" start="0"/>"#));
     assert!(xml.contains(r#"<ScalarVariable name="y" valueReference="3" description="gain * u" causality="output" variability="continuous" initial="calculated">"#));
     assert!(xml.contains(r#"<Unknown index="4" dependencies="3"/>"#), "y depends on u");
     assert!(xml.contains(r#"<Unknown index="5" dependencies=""/>"#), "steps on no input");
     assert!(xml.contains(r#"<Unit name="m">"#) && xml.contains(r#"<Unit name="1">"#));
-    let guid = definition().as_ref().unwrap().guid();
+    let guid = definition.guid();
     assert!(xml.contains(&format!("guid=\"{guid}\"")));
     assert!(xml.contains(r#"<Category name="logEvents" description="Log events: initialization"/>"#));
-    let xml_ptr = api::description_xml::<Toy>(definition);
+    let xml_ptr = api::description_xml::<Toy>(self::definition);
     assert_eq!(unsafe { CStr::from_ptr(xml_ptr) }.to_str().unwrap(), xml);
 }
 

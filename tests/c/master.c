@@ -1,0 +1,181 @@
+/* A small FMI 2.0 master in C for the memory checks (valgrind): it loads both FMUs'
+ * libraries, closes the default loop (PoseRegulator -> Unicycle, Gauss-Seidel, 3200 steps
+ * of 10 ms), round-trips an FMU state through bytes, leaves one state for
+ * fmi2FreeInstance to free, and instantiates and frees each FMU 1000 times.
+ *
+ *     master PoseRegulator.so Unicycle.so      (exit 0 when the robot reaches the goal) */
+
+#include <dlfcn.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef void *Component;
+typedef int Status;
+typedef struct {
+    void (*logger)(void *, const char *, Status, const char *, const char *, ...);
+    void *(*allocate)(size_t, size_t);
+    void (*free)(void *);
+    void (*step_finished)(void *, Status);
+    void *environment;
+} Callbacks;
+
+typedef struct {
+    void *lib;
+    const char *xml;
+    char guid[64];
+    Component (*instantiate)(const char *, int, const char *, const char *, const Callbacks *, int, int);
+    void (*free_instance)(Component);
+    Status (*setup)(Component, int, double, double, int, double);
+    Status (*enter)(Component);
+    Status (*exit_init)(Component);
+    Status (*terminate)(Component);
+    Status (*get_real)(Component, const unsigned *, size_t, double *);
+    Status (*set_real)(Component, const unsigned *, size_t, const double *);
+    Status (*do_step)(Component, double, double, int);
+    Status (*get_state)(Component, void **);
+    Status (*set_state)(Component, void *);
+    Status (*free_state)(Component, void **);
+    Status (*state_size)(Component, void *, size_t *);
+    Status (*serialize)(Component, void *, char *, size_t);
+    Status (*deserialize)(Component, const char *, size_t, void **);
+} Fmu;
+
+static int errors;
+
+static void logger(void *env, const char *name, Status status, const char *category, const char *format, ...) {
+    char text[1024];
+    va_list args;
+    va_start(args, format);
+    vsnprintf(text, sizeof text, format, args);
+    va_end(args);
+    (void)env;
+    if (status >= 3) {
+        fprintf(stderr, "[%s] %s: %s\n", category, name, text);
+        errors++;
+    }
+}
+
+static void *symbol(void *lib, const char *name) {
+    void *s = dlsym(lib, name);
+    if (!s) {
+        fprintf(stderr, "missing %s\n", name);
+        exit(2);
+    }
+    return s;
+}
+
+static Fmu load(const char *path) {
+    Fmu f;
+    f.lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!f.lib) {
+        fprintf(stderr, "%s\n", dlerror());
+        exit(2);
+    }
+    const char *(*describe)(void) = (const char *(*)(void))symbol(f.lib, "fmu_model_description");
+    f.xml = describe();
+    const char *guid = strstr(f.xml, "guid=\"");
+    if (!guid) exit(2);
+    guid += 6;
+    size_t n = strcspn(guid, "\"");
+    memcpy(f.guid, guid, n < 63 ? n : 63);
+    f.guid[n < 63 ? n : 63] = 0;
+    *(void **)&f.instantiate = symbol(f.lib, "fmi2Instantiate");
+    *(void **)&f.free_instance = symbol(f.lib, "fmi2FreeInstance");
+    *(void **)&f.setup = symbol(f.lib, "fmi2SetupExperiment");
+    *(void **)&f.enter = symbol(f.lib, "fmi2EnterInitializationMode");
+    *(void **)&f.exit_init = symbol(f.lib, "fmi2ExitInitializationMode");
+    *(void **)&f.terminate = symbol(f.lib, "fmi2Terminate");
+    *(void **)&f.get_real = symbol(f.lib, "fmi2GetReal");
+    *(void **)&f.set_real = symbol(f.lib, "fmi2SetReal");
+    *(void **)&f.do_step = symbol(f.lib, "fmi2DoStep");
+    *(void **)&f.get_state = symbol(f.lib, "fmi2GetFMUstate");
+    *(void **)&f.set_state = symbol(f.lib, "fmi2SetFMUstate");
+    *(void **)&f.free_state = symbol(f.lib, "fmi2FreeFMUstate");
+    *(void **)&f.state_size = symbol(f.lib, "fmi2SerializedFMUstateSize");
+    *(void **)&f.serialize = symbol(f.lib, "fmi2SerializeFMUstate");
+    *(void **)&f.deserialize = symbol(f.lib, "fmi2DeSerializeFMUstate");
+    return f;
+}
+
+/* the value reference of a variable, from the model description */
+static unsigned reference(const Fmu *f, const char *name) {
+    char key[96];
+    snprintf(key, sizeof key, "name=\"%s\" valueReference=\"", name);
+    const char *at = strstr(f->xml, key);
+    if (!at) {
+        fprintf(stderr, "no variable %s\n", name);
+        exit(2);
+    }
+    return (unsigned)strtoul(at + strlen(key), NULL, 10);
+}
+
+static const Callbacks CALLBACKS = {logger, NULL, NULL, NULL, NULL};
+
+int main(int argc, char **argv) {
+    if (argc != 3) {
+        fprintf(stderr, "usage: master PoseRegulator.so Unicycle.so\n");
+        return 2;
+    }
+    Fmu reg = load(argv[1]), plant = load(argv[2]);
+    const unsigned REG_POSE[3] = {reference(&reg, "x"), reference(&reg, "y"), reference(&reg, "theta")};
+    const unsigned REG_COMMAND[2] = {reference(&reg, "v"), reference(&reg, "omega")};
+    const unsigned PLANT_COMMAND[2] = {reference(&plant, "v"), reference(&plant, "omega")};
+    const unsigned PLANT_POSE[3] = {reference(&plant, "x"), reference(&plant, "y"), reference(&plant, "theta")};
+    Component r = reg.instantiate("regulator", 1, reg.guid, NULL, &CALLBACKS, 0, 0);
+    Component p = plant.instantiate("plant", 1, plant.guid, NULL, &CALLBACKS, 0, 0);
+    if (!r || !p) return 2;
+    double pose[3], command[2];
+    reg.setup(r, 0, 0.0, 0.0, 1, 32.0);
+    plant.setup(p, 0, 0.0, 0.0, 1, 32.0);
+    reg.enter(r);
+    plant.enter(p);
+    plant.get_real(p, PLANT_POSE, 3, pose);
+    reg.set_real(r, REG_POSE, 3, pose);
+    plant.exit_init(p);
+    reg.exit_init(r);
+    void *saved = NULL, *forgotten = NULL;
+    for (int k = 0; k < 3200; k++) {
+        double t = k * 0.01;
+        plant.get_real(p, PLANT_POSE, 3, pose);
+        reg.set_real(r, REG_POSE, 3, pose);
+        reg.get_real(r, REG_COMMAND, 2, command);
+        plant.set_real(p, PLANT_COMMAND, 2, command);
+        if (k == 1000) {
+            /* a state through bytes and back: the run must go on unchanged */
+            size_t size = 0;
+            reg.get_state(r, &saved);
+            reg.state_size(r, saved, &size);
+            char *bytes = malloc(size);
+            reg.serialize(r, saved, bytes, size);
+            void *restored = NULL;
+            reg.deserialize(r, bytes, size, &restored);
+            reg.set_state(r, restored);
+            reg.free_state(r, &restored);
+            free(bytes);
+            reg.get_state(r, &forgotten); /* never freed here: fmi2FreeInstance frees it */
+        }
+        reg.do_step(r, t, 0.01, 1);
+        plant.do_step(p, t, 0.01, 1);
+    }
+    plant.get_real(p, PLANT_POSE, 3, pose);
+    reg.free_state(r, &saved);
+    reg.terminate(r);
+    plant.terminate(p);
+    reg.free_instance(r);
+    plant.free_instance(p);
+    for (int i = 0; i < 1000; i++) {
+        Component a = reg.instantiate("a", 1, reg.guid, NULL, &CALLBACKS, 0, 0);
+        Component b = plant.instantiate("b", 1, plant.guid, NULL, &CALLBACKS, 0, 0);
+        reg.free_instance(a);
+        plant.free_instance(b);
+    }
+    double distance = hypot(pose[0], pose[1]);
+    printf("final pose (%.6f, %.6f, %.6f), axle %.4f m from the goal, %d errors logged\n", pose[0], pose[1], pose[2],
+           distance, errors);
+    dlclose(reg.lib);
+    dlclose(plant.lib);
+    return distance < 0.01 && errors == 0 ? 0 : 1;
+}
