@@ -1,10 +1,12 @@
-//! Speed targets of the core (issue: planning <= 50 us, controller step <= 200 ns,
-//! a 30 s closed loop at 10 ms <= 2 ms).
+//! Speed targets of the core: planning <= 50 us, controller step <= 200 ns, a 30 s closed
+//! loop at 10 ms <= 2 ms; and the bounded work of the worst admitted calls (<= 50 ms): the
+//! finest planning grid with the limits check, a huge plant step under a fast sinusoid.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use posereg::controller::Sample;
+use posereg::plant::Disturbance;
 use posereg::virtual_point::VirtualPoint;
-use posereg::{paper, plan, simulate, Config, Controller, Direction, Gains, Pose, Vec2};
+use posereg::{paper, plan, simulate, Command, Config, Controller, Direction, Gains, Pose, Unicycle, Vec2};
 use std::hint::black_box;
 
 fn planning(c: &mut Criterion) {
@@ -35,5 +37,20 @@ fn closed_loop(c: &mut Criterion) {
     c.bench_function("closed loop: 30 s at 10 ms, PIC", |b| b.iter(|| simulate(black_box(&scenario)).unwrap()));
 }
 
-criterion_group!(benches, planning, controller_step, closed_loop);
+fn worst_cases(c: &mut Criterion) {
+    let mut config = Config { goal: Pose::new(0.0, 0.0, 150f64.to_radians()), ..Config::default() };
+    config.planner.phi_step = 0.1f64.to_radians();
+    config.planner.v_max = 100.0;
+    c.bench_function("worst plan: phi_step 0.1 deg (3606 candidates), limits checked", |b| {
+        b.iter(|| plan(black_box(paper::START), black_box(&config), 0.0).unwrap())
+    });
+    let wave = Disturbance { offset: 0.1, amplitude: 0.05, frequency: 100.0 };
+    let plant = Unicycle { d1: wave, d2: wave, ..Default::default() };
+    let w = Command { v: 0.5, omega: 0.2 };
+    c.bench_function("worst plant step: h = 1e6 s, 100 Hz sinusoids (5e4 substeps)", |b| {
+        b.iter(|| plant.step(black_box(paper::START), 0.0, black_box(1e6), w, Vec2::ZERO))
+    });
+}
+
+criterion_group!(benches, planning, controller_step, closed_loop, worst_cases);
 criterion_main!(benches);

@@ -20,6 +20,7 @@ pub mod paper;
 pub mod parameters;
 pub mod planner;
 pub mod plant;
+pub mod readme;
 pub mod reference;
 pub mod regulator;
 pub mod sim;

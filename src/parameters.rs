@@ -33,8 +33,8 @@ impl Rule {
     }
     /// Positions and goals (m): 1000 km either way.
     pub const POSITION: Rule = Rule::closed(-1e6, 1e6);
-    /// Headings (rad).
-    pub const ANGLE: Rule = Rule::closed(-1e6, 1e6);
+    /// Headings (rad): a million degrees either way.
+    pub const ANGLE: Rule = Rule::closed(-1e6 * DEG, 1e6 * DEG);
     pub const GAIN: Rule = Rule::closed(0.0, 1e4);
     /// l (m).
     pub const OFFSET: Rule = Rule::closed(1e-4, 1e2);
@@ -91,7 +91,9 @@ impl Rule {
 /// A bound as people write it: 0.1, 90, 1e6, 1e-4.
 fn number(x: f64) -> String {
     if x != 0.0 && !(1e-3..1e4).contains(&x.abs()) {
-        format!("{x:e}")
+        // rounded to 10 digits first, so that 1e6 deg reads 1e6 after the conversion from rad
+        let rounded: f64 = format!("{x:.9e}").parse().unwrap_or(x);
+        format!("{rounded:e}")
     } else {
         // rounded to 10 digits, so that 90 deg reads 90 after the conversion from rad
         let rounded = format!("{x:.10}");
@@ -162,6 +164,36 @@ impl<S> Param<S> {
             Access::Choice { .. } => Ok(()), // a typed enumeration holds no invalid value
         }
     }
+}
+
+/// The header of the rows `markdown_rows` writes.
+pub const MARKDOWN_HEADER: &str = "| name | type | unit | default | admitted | meaning |\n|---|---|---|---|---|---|\n";
+
+/// Markdown table rows of a group's parameters, with the values in `s` as their defaults.
+pub fn markdown_rows<S>(table: &[Param<S>], s: &S) -> String {
+    let mut text = String::new();
+    for p in table {
+        let parameter = p.parameter;
+        let (kind, unit, default) = match (parameter.kind(), &p.access) {
+            (Kind::Real { unit, display_unit, .. }, &Access::Real { get, .. }) => {
+                let value = get(s);
+                let shown = match display_unit {
+                    Some("deg") if value != 0.0 => format!("{} ({} deg)", number(value), number(value / DEG)),
+                    _ => number(value),
+                };
+                let unit = display_unit.map_or(unit.to_string(), |d| format!("{unit} ({d})"));
+                ("Real", unit, shown)
+            }
+            (_, &Access::Choice { get, .. }) => ("Integer", String::new(), get(s).to_string()),
+            (Kind::Choice { .. }, &Access::Real { get, .. }) => ("Real", String::new(), number(get(s))),
+        };
+        let admitted = parameter.admitted();
+        let admitted = admitted.strip_prefix("a number in ").unwrap_or(&admitted);
+        let admitted = admitted.strip_prefix("one of ").unwrap_or(admitted);
+        let meaning = parameter.meaning().replace('|', "\\|");
+        text += &format!("| {} | {kind} | {unit} | {default} | {admitted} | {meaning} |\n", parameter.name());
+    }
+    text
 }
 
 /// Checks every parameter of a group held in `s`.
@@ -248,9 +280,9 @@ parameters! {
         XGoal "x_goal": real("m", POSITION) = goal.x, "Goal x";
         YGoal "y_goal": real("m", POSITION) = goal.y, "Goal y";
         ThetaGoal "theta_goal": real("rad", ANGLE, "deg") = goal.theta, "Goal heading";
-        DirectionMode "direction_mode": choice(DirectionMode) = planner.direction_mode, "";
-        Target "target": choice(Target) = planner.target, "";
-        TimeLaw "time_law": choice(TimeLaw) = planner.time_law, "";
+        DirectionMode "direction_mode": choice(DirectionMode) = planner.direction_mode, "Motion direction";
+        Target "target": choice(Target) = planner.target, "Point that ends on the goal";
+        TimeLaw "time_law": choice(TimeLaw) = planner.time_law, "Time law of the reference";
         PhiStep "phi_step": real("rad", PHI_STEP, "deg") = planner.phi_step, "Step of the cubics' start-angle grid";
         Lookahead "lookahead": real("1", FRACTION) = planner.lookahead,
             "Fraction of the path left where the slope error is taken";
@@ -347,9 +379,13 @@ mod tests {
     #[test]
     fn descriptions_state_choices_and_open_bounds() {
         assert_eq!(Parameter::Controller.description(), "Tracker: 1 PIC, 2 STC");
-        assert_eq!(Parameter::TimeLaw.description(), "0 quintic, 1 linear");
+        assert_eq!(Parameter::TimeLaw.description(), "Time law of the reference: 0 quintic, 1 linear");
+        assert_eq!(Parameter::Theta.admitted(), "a number in [-1e6, 1e6] deg");
         assert_eq!(Parameter::L.description(), "Distance of the virtual point from the axle");
-        assert_eq!(Parameter::Lookahead.description(), "Fraction of the path left where the slope error is taken, (0, 1)");
+        assert_eq!(
+            Parameter::Lookahead.description(),
+            "Fraction of the path left where the slope error is taken, (0, 1)"
+        );
         assert_eq!(Parameter::Lookahead.rule().unwrap().bounds(), (Some(0.0), Some(1.0)));
         assert_eq!(Parameter::PhiStep.admitted(), "a number in [0.1, 90] deg");
         assert_eq!(Parameter::L.admitted(), "a number in [1e-4, 100] m");

@@ -53,9 +53,9 @@ pub struct Unicycle {
 const MAX_SUBSTEP: f64 = 1e-3;
 const SUBSTEPS_PER_PERIOD: f64 = 50.0;
 /// The most substeps one step takes, which bounds its cost whatever h: a longer step
-/// (over 100 s at 1 ms) takes longer substeps, and RK4's error then grows like
+/// (over 50 s at 1 ms) takes longer substeps, and RK4's error then grows like
 /// (2 pi f h / MAX_SUBSTEPS)^4.
-const MAX_SUBSTEPS: f64 = 1e5;
+const MAX_SUBSTEPS: f64 = 5e4;
 
 impl Unicycle {
     pub fn validate(&self) -> Result<(), Error> {
@@ -71,7 +71,7 @@ impl Unicycle {
     /// The pose after holding command `w` and push velocity `push` (world frame) from
     /// time `t` for `h` seconds. Exact (a circular arc) for constant disturbances;
     /// RK4 substeps of at most 1 ms (and a 50th of a disturbance period) otherwise, at most
-    /// 1e5 of them.
+    /// 5e4 of them.
     pub fn step(&self, pose: Pose, t: f64, h: f64, w: Command, push: Vec2) -> Pose {
         let w = self.saturate(w);
         if self.d1.is_constant() && self.d2.is_constant() {

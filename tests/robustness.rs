@@ -15,9 +15,12 @@ fn refused(s: &Scenario, parameter: Parameter) {
     }
 }
 
+/// A parameter and a change of the scenario that sets it out of range.
+type Case = (Parameter, fn(&mut Scenario));
+
 #[test]
 fn extreme_values_are_refused_by_the_rules() {
-    let cases: [(Parameter, fn(&mut Scenario)); 9] = [
+    let cases: [Case; 9] = [
         (Parameter::L, |s| s.config.l = 1e-308),
         (Parameter::Kp, |s| s.config.gains.kp = 1e305),
         (Parameter::K1, |s| s.config.gains.k1 = 1e305),
@@ -33,13 +36,20 @@ fn extreme_values_are_refused_by_the_rules() {
         change(&mut s);
         refused(&s, parameter);
     }
-    let e = REGULATOR.iter().find(|p| p.parameter == Parameter::PhiStep).unwrap().set_real(&mut Config::default(), 1e-6);
-    assert_eq!(e.unwrap_err().to_string(), "invalid parameter phi_step = 0.000001: it must be a number in [0.1, 90] deg");
+    let e =
+        REGULATOR.iter().find(|p| p.parameter == Parameter::PhiStep).unwrap().set_real(&mut Config::default(), 1e-6);
+    assert_eq!(
+        e.unwrap_err().to_string(),
+        "invalid parameter phi_step = 0.000001: it must be a number in [0.1, 90] deg"
+    );
 }
 
 #[test]
 fn the_finest_grid_plans_a_bounded_number_of_candidates() {
-    let config = Config { planner: posereg::Options { phi_step: 0.1f64.to_radians(), ..Default::default() }, ..Config::default() };
+    let config = Config {
+        planner: posereg::Options { phi_step: 0.1f64.to_radians(), ..Default::default() },
+        ..Config::default()
+    };
     let p = plan(paper::START, &config, 0.0).unwrap();
     assert_eq!(p.candidates.len(), 2 * (2 + 2 * 1801));
     assert!(p.candidates.iter().filter_map(Candidate::assessed).all(|c| c.length.is_finite()));

@@ -60,9 +60,9 @@ def test_bad_parameters_are_named(capsys):
     fails(lambda: reg.set(controller=3), capsys, "invalid option controller = 3")
     reg.fmu.freeInstance()
     # refused when set, open bounds included, with the rule in the message; the value stays
-    for name, value, message in [("l", 0.0, "invalid parameter l = 0: it must be a finite number greater than 0"),
+    for name, value, message in [("l", 0.0, "invalid parameter l = 0: it must be a number in [1e-4, 100] m"),
                                  ("tau", -1.0, "invalid parameter tau = -1"),
-                                 ("lookahead", 1.0, "invalid parameter lookahead = 1: it must be a fraction strictly"),
+                                 ("lookahead", 1.0, "invalid parameter lookahead = 1: it must be a number in (0, 1)"),
                                  ("phi_step", 0.0, "invalid parameter phi_step = 0"),
                                  ("k1", -1.0, "invalid parameter k1 = -1")]:
         reg = Slave(REGULATOR, "reg")
@@ -72,7 +72,7 @@ def test_bad_parameters_are_named(capsys):
         assert reg.get(name) == [float(reg.variables[name].start)], "the refused value was not taken"
         reg.fmu.freeInstance()
     plant = Slave(PLANT, "plant")
-    fails(lambda: plant.set(d1_freq=-1.0), capsys, "invalid parameter d1_freq = -1: it must be a finite number, 0 or more")
+    fails(lambda: plant.set(d1_freq=-1.0), capsys, "invalid parameter d1_freq = -1: it must be a number in [0, 100] Hz")
     plant.fmu.freeInstance()
 
 
@@ -229,3 +229,51 @@ def test_unsupported_functions_return_errors(capsys):
     reg = initialized()
     fails(lambda: reg.fmu.getDirectionalDerivative([21], [18], [1.0]), capsys, "not provided")
     reg.fmu.freeInstance()
+
+
+def test_a_state_of_the_other_fmu_is_refused_without_being_read(capsys):
+    plant = Slave(PLANT, "plant")
+    state = plant.fmu.getFMUstate()
+    reg = initialized()
+    fails(lambda: reg.fmu.setFMUstate(state), capsys, "was not handed out by this instance")
+    fails(lambda: reg.fmu.freeFMUstate(state), capsys, "was not handed out by this instance")
+    reg.fmu.freeInstance()
+    plant.fmu.freeFMUstate(state)
+    plant.fmu.freeInstance()
+
+
+def test_a_pose_far_off_the_plan_gets_a_warning_and_a_clipped_correction(capsys):
+    clean, glitched = initialized(), initialized()
+    steps(clean, 0.0, 100)
+    steps(glitched, 0.0, 100)
+    capsys.readouterr()
+    glitched.set(x=1e5, y=2.0, theta=math.pi)
+    v, omega = glitched.get("v", "omega")
+    assert "the correction is clipped to 1 m and the integral state holds" in capsys.readouterr().out
+    assert math.isfinite(v) and math.isfinite(omega) and abs(v) < 5 and abs(omega) < 50
+    glitched.fmu.doStep(1.0, 0.01)
+    clean.set(x=3.0 - 0.1, y=2.0, theta=math.pi)
+    clean.fmu.doStep(1.0, 0.01)
+    # the integral held over the glitch: the two differ by the clean run's one integral
+    # increment (~1e-3), where a wound-up integral (ki h 1e5 m) would be off by ~1e3
+    for s in (clean, glitched):
+        s.set(x=2.9, y=2.0, theta=math.pi)
+    a, b = clean.get("v", "omega"), glitched.get("v", "omega")
+    assert a == pytest.approx(b, abs=1e-2), (a, b)
+    for s in (clean, glitched):
+        s.fmu.freeInstance()
+
+
+def test_extreme_values_are_refused_where_they_are_set(capsys):
+    reg = Slave(REGULATOR, "reg")
+    for name, value in [("kp", 1e305), ("l", 1e-308), ("x_goal", 1e308), ("phi_step", 1e-9), ("tau", 1e-300)]:
+        fails(lambda: reg.set(**{name: value}), capsys, f"'{name}': invalid parameter {name} =")
+        reg.fmu.reset()
+    reg.fmu.enterInitializationMode()
+    fails(lambda: reg.set(x=1e154), capsys, "'x': invalid parameter x = ")
+    reg.fmu.freeInstance()
+    plant = Slave(PLANT, "plant")
+    for name, value in [("d2", 1e308), ("d1_freq", 1e308)]:
+        fails(lambda: plant.set(**{name: value}), capsys, f"invalid parameter {name} =")
+        plant.fmu.reset()
+    plant.fmu.freeInstance()

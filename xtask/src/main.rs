@@ -2,7 +2,7 @@
 //! - `cargo xtask fmu`: release libraries packed into target/fmu/PoseRegulator.fmu and Unicycle.fmu;
 //! - `cargo xtask demo`: the FMUs, the Python venv, then the default closed loop through the packed FMUs;
 //! - `cargo xtask test`: every Rust test, the FMUs, the venv, every Python test;
-//! - `cargo xtask results`: the README's results table, regenerated from fresh runs;
+//! - `cargo xtask results`: the README's parameter and results tables, regenerated from the code;
 //! - `cargo xtask fuzz [CALLS]`: the FMUs, then the seeded fuzzer with CALLS calls (default 1 000 000);
 //! - `cargo xtask valgrind`: the FMUs, then a C master's closed loop and 1000 instantiate/free
 //!   cycles under valgrind memcheck (0 errors, 0 bytes definitely lost).
@@ -181,7 +181,8 @@ fn valgrind(fmus: &[PathBuf]) -> Result {
         .output()
         .map_err(|e| format!("cannot run valgrind: {e}"))?;
     let report = String::from_utf8_lossy(&out.stderr);
-    let lines = |key: &str| report.lines().filter(|l| l.contains(key)).map(|l| l.trim().to_string()).collect::<Vec<_>>();
+    let lines =
+        |key: &str| report.lines().filter(|l| l.contains(key)).map(|l| l.trim().to_string()).collect::<Vec<_>>();
     print!("{}", String::from_utf8_lossy(&out.stdout));
     for line in lines("ERROR SUMMARY").iter().chain(&lines("definitely lost")).chain(&lines("in use at exit")) {
         println!("valgrind: {line}");
@@ -204,16 +205,12 @@ fn fuzz(calls: &str) -> Result {
         .current_dir(root()))
 }
 
-/// Rewrites the README's results table from fresh runs of the paper's scenarios.
+/// Rewrites the README's generated tables (parameters, results) from the code.
 fn results() -> Result {
     let path = root().join("README.md");
     let readme = fs::read_to_string(&path).map_err(|e| e.to_string())?;
-    let (begin, end) = (posereg::paper::RESULTS_BEGIN, posereg::paper::RESULTS_END);
-    let (head, rest) = readme.split_once(begin).ok_or("README.md has no results marker")?;
-    let (_, tail) = rest.split_once(end).ok_or("README.md has no end-of-results marker")?;
-    let table = posereg::paper::results_table().map_err(|e| e.to_string())?;
-    fs::write(&path, format!("{head}{begin}\n{table}{end}{tail}")).map_err(|e| e.to_string())?;
-    print!("{table}");
+    fs::write(&path, posereg::readme::regenerate(&readme)?).map_err(|e| e.to_string())?;
+    println!("rewrote the generated tables of {}", path.display());
     Ok(())
 }
 

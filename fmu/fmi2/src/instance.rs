@@ -222,7 +222,12 @@ impl<M: Model> Instance<M> {
             enabled[Category::Events as usize] = false;
             enabled[Category::All as usize] = false;
         }
-        Instance { emitter: Emitter { name, callbacks, enabled }, definition, now: Snapshot::fresh(), states: HashSet::new() }
+        Instance {
+            emitter: Emitter { name, callbacks, enabled },
+            definition,
+            now: Snapshot::fresh(),
+            states: HashSet::new(),
+        }
     }
 
     /// Runs a model call with a log; fmi2Warning if the model warned.
@@ -497,7 +502,12 @@ impl<M: Model> Instance<M> {
     pub fn deserialize_state(&self, bytes: &[u8]) -> Result<Snapshot<M>, String> {
         let header = self.header();
         let body = bytes.strip_prefix(header.as_slice()).ok_or_else(|| {
-            format!("the serialized state does not belong to this FMU ({} {}, layout {})", M::NAME, self.definition.guid(), Self::LAYOUT)
+            format!(
+                "the serialized state does not belong to this FMU ({} {}, layout {})",
+                M::NAME,
+                self.definition.guid(),
+                Self::LAYOUT
+            )
         })?;
         let (snapshot, rest): (Snapshot<M>, _) =
             postcard::take_from_bytes(body).map_err(|e| format!("the serialized state is corrupt: {e}"))?;
@@ -521,8 +531,12 @@ impl<M: Model> Instance<M> {
         for v in &self.definition.table {
             let mut trial = snapshot.model.clone();
             let result = match &v.access {
-                Access::Real { get, set: Some(set), .. } => set(&mut trial, get(&snapshot.model)).map_err(|e| e.to_string()),
-                Access::Integer { get, set: Some(set), .. } => set(&mut trial, get(&snapshot.model)).map_err(|e| e.to_string()),
+                Access::Real { get, set: Some(set), .. } => {
+                    set(&mut trial, get(&snapshot.model)).map_err(|e| e.to_string())
+                }
+                Access::Integer { get, set: Some(set), .. } => {
+                    set(&mut trial, get(&snapshot.model)).map_err(|e| e.to_string())
+                }
                 _ => Ok(()),
             };
             result.map_err(|e| format!("'{}': {e}", v.name))?;
