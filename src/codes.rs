@@ -5,7 +5,7 @@
 use crate::controller::ControllerKind;
 use crate::geometry::Direction;
 use crate::planner::path::Family;
-use crate::planner::{DirectionMode, Target};
+use crate::planner::{DirectionMode, PlannerKind, Target};
 use crate::reference::TimeLaw;
 
 /// An enumeration with an integer code and a label per variant.
@@ -50,6 +50,7 @@ enumeration!(ControllerKind { Pic = 1 "PIC", Stc = 2 "STC" });
 enumeration!(DirectionMode { Auto = 0 "Algorithm 2 picks", Forward = 1 "forward only", Backward = 2 "backward only" });
 enumeration!(Target { VirtualPoint = 0 "virtual point on the goal (paper)", Axle = 1 "axle centre on the goal" });
 enumeration!(TimeLaw { Quintic = 0 "quintic", Linear = 1 "linear" });
+enumeration!(PlannerKind { Paper = 0 "the paper's Algorithm 1", HeadingExact = 1 "heading-exact (METHOD.md 11)" });
 enumeration!(Family { Qy = 1 "Q_y", Qx = 2 "Q_x", Cy = 3 "C_y", Cx = 4 "C_x" });
 enumeration!(Direction { Forward = 1 "forward", Backward = -1 "backward" });
 
@@ -72,6 +73,7 @@ mod tests {
         round_trips::<DirectionMode>();
         round_trips::<Target>();
         round_trips::<TimeLaw>();
+        round_trips::<PlannerKind>();
         round_trips::<Family>();
         round_trips::<Direction>();
         assert_eq!(describe(ControllerKind::CHOICES), "1 PIC, 2 STC");

@@ -24,9 +24,9 @@ pub enum Error {
     /// or too long (the paper's own limit).
     PureLateralOffset { along: f64, across: f64 },
     /// Candidates exist but none passes Algorithms 1 and 2.
-    NoAdmissibleCandidate { singular: usize, wrong_direction: usize, too_long: usize, length_factor: f64 },
-    /// With the given limits the robot cannot follow the plan in tau.
-    TauTooShort { tau: f64, minimum_tau: f64, v_peak: f64, omega_peak: f64 },
+    NoAdmissibleCandidate { singular: usize, wrong_direction: usize, too_long: usize, near_cusp: usize, length_factor: f64 },
+    /// With the given limits no candidate can be followed in tau.
+    TauTooShort { tau: f64, minimum_tau: f64 },
 }
 
 impl fmt::Display for Error {
@@ -62,17 +62,17 @@ impl fmt::Display for Error {
                  every path family is singular or too long there (the method's own limit); \
                  start from further behind or ahead of the goal, or plan through an intermediate pose"
             ),
-            Error::NoAdmissibleCandidate { singular, wrong_direction, too_long, length_factor } => write!(
+            Error::NoAdmissibleCandidate { singular, wrong_direction, too_long, near_cusp, length_factor } => write!(
                 f,
                 "no admissible path: of the candidates, {singular} are singular, {wrong_direction} would end \
-                 with the wrong heading for their motion direction and {too_long} are longer than \
-                 length_factor = {length_factor} times the straight distance; raise length_factor or \
-                 allow both directions (direction_mode = 0)"
+                 with the wrong heading for their motion direction, {near_cusp} turn too tightly for the robot \
+                 and {too_long} are longer than length_factor = {length_factor} times the straight distance; \
+                 raise length_factor or allow both directions (direction_mode = 0)"
             ),
-            Error::TauTooShort { tau, minimum_tau, v_peak, omega_peak } => write!(
+            Error::TauTooShort { tau, minimum_tau } => write!(
                 f,
-                "tau = {tau} s is too short for the robot's limits: the planned motion peaks at \
-                 {v_peak:.3} m/s and {omega_peak:.3} rad/s; tau >= {minimum_tau:.3} s keeps within v_max and omega_max"
+                "tau = {tau} s is too short for the robot's limits: every candidate path's planned motion \
+                 exceeds v_max or omega_max; tau >= {minimum_tau:.3} s keeps the best-fitting one within them"
             ),
         }
     }

@@ -33,6 +33,14 @@ impl Vec2 {
     pub fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite()
     }
+    /// This vector turned by the angle whose (cos, sin) is `cs`.
+    pub fn turned(self, (c, s): (f64, f64)) -> Vec2 {
+        Vec2::new(c * self.x - s * self.y, s * self.x + c * self.y)
+    }
+    /// The angle of the vector, in (-pi, pi].
+    pub fn angle(self) -> f64 {
+        self.y.atan2(self.x)
+    }
 }
 
 impl Add for Vec2 {

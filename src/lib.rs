@@ -32,7 +32,7 @@ pub use error::Error;
 pub use geometry::{Direction, Pose, Vec2};
 pub use parameters::Parameter;
 pub use planner::path::Family;
-pub use planner::{plan, Assessed, Candidate, DirectionMode, Options, Plan, Target};
+pub use planner::{plan, Assessed, Candidate, DirectionMode, Options, Plan, PlannerKind, Target};
 pub use plant::{Command, Disturbance, Unicycle};
 pub use reference::TimeLaw;
 pub use regulator::{Config, Regulator};

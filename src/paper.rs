@@ -2,7 +2,7 @@
 
 use crate::controller::Gains;
 use crate::geometry::{Pose, Vec2};
-use crate::planner::Target;
+use crate::planner::{PlannerKind, Target};
 use crate::plant::{Disturbance, Unicycle};
 use crate::sim::{Push, Scenario};
 
@@ -24,9 +24,10 @@ pub const FOUR_STARTS: [(f64, f64, f64); 4] =
 pub const ROBOT_STC: Gains = Gains::Stc { k1: 0.57, k2: 0.05 };
 
 /// Start (3, 2, 180 deg) to (0, 0, `theta_goal_deg`), tau = 30 s, d = (0.1, -0.1),
-/// target virtual point as in the paper.
+/// the paper's planner with the target virtual point, as in the paper.
 pub fn four_goals(theta_goal_deg: f64, gains: Gains) -> Scenario {
     let mut s = Scenario::default();
+    s.config.planner.kind = PlannerKind::Paper;
     s.config.goal = Pose::new(0.0, 0.0, theta_goal_deg.to_radians());
     s.config.set_gains(gains);
     s.config.planner.target = Target::VirtualPoint;
@@ -45,9 +46,10 @@ pub fn four_starts((x, y, theta_deg): (f64, f64, f64), gains: Gains) -> Scenario
 }
 
 /// Goal (0, 0, 315 deg), d = (0.2 m/s, -0.2 rad/s), and a sideways push of 0.3 m/s
-/// (world y) over [10 s, 11 s); the default target (axle centre).
+/// (world y) over [10 s, 11 s); the paper's planner with the default target (axle centre).
 pub fn real_robot(gains: Gains) -> Scenario {
     let mut s = Scenario::default();
+    s.config.planner.kind = PlannerKind::Paper;
     s.config.goal = Pose::new(0.0, 0.0, 315f64.to_radians());
     s.config.set_gains(gains);
     s.plant = Unicycle { d1: Disturbance::constant(0.2), d2: Disturbance::constant(-0.2), ..PLANT };

@@ -7,7 +7,7 @@ use crate::codes::{describe, Enumeration};
 use crate::controller::ControllerKind;
 use crate::error::Error;
 use crate::geometry::Pose;
-use crate::planner::{DirectionMode, Target};
+use crate::planner::{DirectionMode, PlannerKind, Target};
 use crate::plant::Unicycle;
 use crate::reference::TimeLaw;
 use crate::regulator::Config;
@@ -271,6 +271,7 @@ parameters! {
     /// PoseRegulator's parameters, in the FMU's order.
     REGULATOR: Config {
         Controller "controller": choice(ControllerKind) = controller, "Tracker";
+        Planner "planner": choice(PlannerKind) = planner.kind, "Planner";
         Kp "kp": real("1/s", GAIN) = gains.kp, "PIC proportional gain";
         Ki "ki": real("1/s2", GAIN) = gains.ki, "PIC integral gain";
         K1 "k1": real("", GAIN) = gains.k1, "STC gain k1 (m^1/2/s)";

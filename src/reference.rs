@@ -1,7 +1,9 @@
-//! The reference z_d(t) = z_f + P(s((t - t0)/tau)) and its exact derivative
-//! (METHOD.md section 5).
+//! The reference z_d(t) and its exact derivative (METHOD.md section 5): the controlled
+//! point's own path, z_d = z_f + P(s((t - t0)/tau)) (the paper's planner), or the
+//! heading-exact reference z_d = p_f + P + l T of a path P of the axle centre
+//! (METHOD.md section 11).
 
-use crate::geometry::Vec2;
+use crate::geometry::{n, Vec2};
 use crate::ode::rk4;
 use crate::planner::path::Curve;
 use crate::plant::Command;
@@ -31,12 +33,24 @@ impl TimeLaw {
     }
 }
 
+/// Which point the planned curve shapes.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Shape {
+    /// The controlled point itself (the paper).
+    ControlledPoint,
+    /// The axle centre; the controlled point at distance `l` along the direction of
+    /// travel T follows z_d = P + l T, whose heading along the path is exact.
+    Axle { l: f64 },
+}
+
 /// A planned path run in time.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Reference {
     pub curve: Curve,
-    /// z_f: the controlled point's goal, origin of the curve's coordinates.
+    /// The shaped point's goal, origin of the curve's coordinates: z_f, or the goal
+    /// position p_f for the axle.
     pub goal: Vec2,
+    pub shape: Shape,
     /// Start time t0 (s).
     pub t0: f64,
     /// Arrival time after t0 (s).
@@ -45,17 +59,54 @@ pub struct Reference {
 }
 
 impl Reference {
+    /// The reference relative to the goal at path parameter sigma, and its derivative
+    /// d/dsigma (for the axle: P' + l kappa |P'| n(angle of P'), METHOD.md 11).
+    pub fn shaped(&self, sigma: f64) -> (Vec2, Vec2) {
+        let (p, dp) = (self.curve.point(sigma), self.curve.derivative(sigma));
+        match self.shape {
+            Shape::ControlledPoint => (p, dp),
+            Shape::Axle { l } => {
+                let speed = dp.norm();
+                let along = dp * (1.0 / speed);
+                let turn = n(dp.angle()) * (l * self.curve.curvature(sigma) * speed);
+                (p + along * l, dp + turn)
+            }
+        }
+    }
+
     /// (z_d(t), z_d'(t)); before t0 the start at rest, after t0 + tau the goal at rest.
     pub fn at(&self, t: f64) -> (Vec2, Vec2) {
         let r = (t - self.t0) / self.tau;
-        if r <= 0.0 {
-            return (self.goal + self.curve.point(0.0), Vec2::ZERO);
-        }
-        if r >= 1.0 {
-            return (self.goal, Vec2::ZERO);
+        if r <= 0.0 || r >= 1.0 {
+            return (self.goal + self.shaped(if r <= 0.0 { 0.0 } else { 1.0 }).0, Vec2::ZERO);
         }
         let (sigma, rate) = self.law.eval(r);
-        (self.goal + self.curve.point(sigma), self.curve.derivative(sigma) * (rate / self.tau))
+        let (z, dz) = self.shaped(sigma);
+        (self.goal + z, dz * (rate / self.tau))
+    }
+
+    /// The peak |v| and |omega| of the nominal motion: for the axle shape the exact
+    /// solution (v = |P'| sigma', omega = kappa v), for the controlled point the zero
+    /// dynamics from heading `theta0`. Both scale with 1 / tau.
+    pub fn peaks(&self, vp: &VirtualPoint, theta0: f64, steps: usize) -> (f64, f64) {
+        let (mut v_peak, mut omega_peak) = (0.0f64, 0.0f64);
+        match self.shape {
+            Shape::Axle { .. } => {
+                for k in 0..=steps {
+                    let (sigma, rate) = self.law.eval(k as f64 / steps as f64);
+                    let v = self.curve.derivative(sigma).norm() * rate / self.tau;
+                    v_peak = v_peak.max(v);
+                    omega_peak = omega_peak.max((self.curve.curvature(sigma) * v).abs());
+                }
+            }
+            Shape::ControlledPoint => {
+                self.nominal(vp, theta0, steps, |_, _, w| {
+                    v_peak = v_peak.max(w.v.abs());
+                    omega_peak = omega_peak.max(w.omega.abs());
+                });
+            }
+        }
+        (v_peak, omega_peak)
     }
 
     /// The motion of a robot whose controlled point follows this reference exactly, with
@@ -98,9 +149,9 @@ mod tests {
 
     #[test]
     fn derivative_matches_difference_quotient() {
-        let curve = Curve::new(crate::planner::path::Family::Cy, Vec2::new(3.0, 2.0), 0.5, 0.3).unwrap();
-        for law in [TimeLaw::Quintic, TimeLaw::Linear] {
-            let r = Reference { curve, goal: Vec2::new(1.0, -1.0), t0: 2.0, tau: 30.0, law };
+        let curve = Curve::new(crate::planner::path::Family::Cy, Vec2::new(3.0, 2.0), 0.5, 0.3, 0.4).unwrap();
+        for (law, shape) in [(TimeLaw::Quintic, Shape::ControlledPoint), (TimeLaw::Linear, Shape::Axle { l: 0.1 })] {
+            let r = Reference { curve, goal: Vec2::new(1.0, -1.0), shape, t0: 2.0, tau: 30.0, law };
             for t in [3.0, 10.0, 25.0, 31.5] {
                 let h = 1e-6;
                 let fd = (r.at(t + h).0 - r.at(t - h).0) * (0.5 / h);

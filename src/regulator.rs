@@ -5,7 +5,7 @@ use crate::controller::{Controller, ControllerKind, GainSet, Gains, Sample};
 use crate::error::Error;
 use crate::geometry::{Pose, Vec2};
 use crate::parameters::{validate, REGULATOR};
-use crate::planner::{Assessed, Options, Plan, Target};
+use crate::planner::{Assessed, Options, Plan, PlannerKind, Target};
 use crate::plant::Command;
 use crate::reference::Reference;
 use crate::virtual_point::VirtualPoint;
@@ -94,7 +94,11 @@ impl Regulator {
             path: plan.chosen,
             point: VirtualPoint { l: config.l, direction: plan.chosen.spec.pass },
             controller: Controller::new(config.tracker_gains()),
-            target: config.planner.target,
+            // the heading-exact reference puts the axle centre on the goal
+            target: match config.planner.kind {
+                PlannerKind::Paper => config.planner.target,
+                PlannerKind::HeadingExact => Target::Axle,
+            },
         }
     }
 

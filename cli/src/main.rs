@@ -114,8 +114,9 @@ fn parse(args: &[String]) -> Result<(String, Scenario, Option<String>), String> 
 fn chosen_json(plan: &Plan) -> Value {
     let chosen = &plan.chosen;
     json!({"index": plan.selected, "family": chosen.spec.family.label(), "family_code": chosen.spec.family.code(),
-           "phi": chosen.start_angle(), "direction": chosen.spec.pass, "path_length": chosen.length,
-           "slope_error": chosen.slope_error, "goal_of_controlled_point": plan.reference.goal})
+           "phi": chosen.start_angle(), "frame": chosen.spec.frame, "direction": chosen.spec.pass,
+           "path_length": chosen.length, "slope_error": chosen.slope_error, "mismatch": chosen.mismatch,
+           "peak_curvature": chosen.peak_curvature, "cost": chosen.cost, "goal_of_shaped_point": plan.reference.goal})
 }
 
 fn plan_json(plan: &Plan) -> Value {
@@ -124,19 +125,23 @@ fn plan_json(plan: &Plan) -> Value {
         .iter()
         .map(|c| {
             let spec = c.spec();
-            let (verdict, length, slope_error) = match c {
+            let (verdict, assessed, slope_error) = match c {
                 Candidate::Singular { why, .. } => (format!("singular: {}", why.describe()), None, None),
                 Candidate::Assessed(a) => {
                     let verdict = match a.verdict {
-                        Verdict::WrongDirection => "wrong direction",
-                        Verdict::TooLong => "too long",
-                        Verdict::Admissible => "admissible",
+                        Verdict::WrongDirection => "wrong direction".to_string(),
+                        Verdict::TooLong => "too long".to_string(),
+                        Verdict::NearCusp => "near-cusp".to_string(),
+                        Verdict::OverLimits { minimum_tau } => format!("over the limits (fits from tau = {minimum_tau:.3} s)"),
+                        Verdict::Admissible => "admissible".to_string(),
                     };
-                    (verdict.to_string(), Some(a.length), Some(a.slope_error))
+                    (verdict, Some(a), Some(a.slope_error))
                 }
             };
-            json!({"family": spec.family.label(), "phi": spec.phi, "pass": spec.pass, "verdict": verdict,
-                   "length": length, "slope_error": slope_error})
+            json!({"family": spec.family.label(), "phi": spec.phi, "frame": spec.frame, "pass": spec.pass,
+                   "verdict": verdict, "length": assessed.map(|a| a.length), "slope_error": slope_error,
+                   "mismatch": assessed.map(|a| a.mismatch), "peak_curvature": assessed.map(|a| a.peak_curvature),
+                   "cost": assessed.map(|a| a.cost)})
         })
         .collect();
     json!({"chosen": chosen_json(plan), "candidates": candidates})

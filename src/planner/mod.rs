@@ -1,18 +1,20 @@
-//! The offline planner: candidate generation (METHOD.md section 6), Algorithm 2 (motion
-//! direction, section 7), Algorithm 1 (selection, section 8), the regulated point
+//! The offline planner: candidate generation (METHOD.md section 6, in the paper's frame
+//! and in turned ones, 11.1), Algorithm 2 (motion direction, section 7), selection
+//! (Algorithm 1, section 8, or the heading-exact cost, 11.2), the regulated point
 //! (section 9) and the planning failures (section 10).
 
 pub mod path;
 
 use crate::error::Error;
-use crate::geometry::{line_angle, u, Direction, Pose, Vec2};
+use crate::geometry::{line_angle, u, wrap, Direction, Pose, Vec2};
 use crate::parameters::Parameter;
 use crate::parameters::{validate, MEASURED_POSE};
-use crate::reference::{Reference, TimeLaw};
+use crate::reference::{Reference, Shape, TimeLaw};
 use crate::regulator::Config;
 use crate::virtual_point::VirtualPoint;
 use path::{Curve, Family, Singularity};
 use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
 
 /// Which motion directions the planner may use.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -34,9 +36,21 @@ pub enum Target {
     Axle,
 }
 
-/// Planner options; `Default` gives the paper's values.
+/// Which planner.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PlannerKind {
+    /// The paper's Algorithm 1: the path of the controlled point, least slope error.
+    Paper,
+    /// METHOD.md section 11: the path of the axle centre with the heading-exact
+    /// reference, least start mismatch, curvature and length.
+    #[default]
+    HeadingExact,
+}
+
+/// Planner options; `Default` gives the paper's values with the heading-exact planner.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Options {
+    pub kind: PlannerKind,
     pub direction_mode: DirectionMode,
     pub target: Target,
     pub time_law: TimeLaw,
@@ -54,6 +68,7 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Self {
         Options {
+            kind: PlannerKind::HeadingExact,
             direction_mode: DirectionMode::Auto,
             target: Target::Axle,
             time_law: TimeLaw::Quintic,
@@ -71,24 +86,32 @@ pub fn limit(value: f64) -> Option<f64> {
     (value > 0.0).then_some(value)
 }
 
-/// What Algorithms 1 and 2 made of a computable candidate.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// What the planner made of a computable candidate.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Verdict {
-    /// Algorithm 2 gives the other direction than this pass's.
+    /// Algorithm 2 gives another direction than the pass's (or the forced one).
     WrongDirection,
     /// Longer than length_factor times the straight distance.
     TooLong,
+    /// l times its peak curvature exceeds NEAR_CUSP: the heading flip it asks for is
+    /// more than the robot can follow (METHOD.md 11.2).
+    NearCusp,
+    /// Its nominal peak commands exceed v_max or omega_max; it fits from this tau on.
+    OverLimits { minimum_tau: f64 },
     Admissible,
 }
 
-/// Which candidate: its family, the cubic's start angle and the pass it was planned in.
+/// Which candidate: its family, the cubic's start angle in its frame, the motion
+/// direction, and the frame's turn.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Spec {
     pub family: Family,
-    /// The cubic's start angle (rad); `None` for parabolas.
+    /// The cubic's start angle in its frame (rad); `None` for parabolas.
     pub phi: Option<f64>,
-    /// The pass (motion direction s).
+    /// The motion direction s (the pass, for the paper's planner).
     pub pass: Direction,
+    /// The frame's turn alpha (rad); 0 is the paper's frame.
+    pub frame: f64,
 }
 
 /// A candidate that could be computed, with what the planner measured of it.
@@ -97,16 +120,23 @@ pub struct Assessed {
     pub spec: Spec,
     pub curve: Curve,
     pub length: f64,
-    /// Algorithm 1's cost E (rad).
+    /// Algorithm 1's slope error E (rad).
     pub slope_error: f64,
+    /// Angle between the robot's direction of travel s u(theta0) and the path's (rad).
+    pub mismatch: f64,
+    /// The largest |curvature| along the path (1/m).
+    pub peak_curvature: f64,
+    /// What the selection minimises: E for the paper's planner, the heading-exact cost
+    /// otherwise.
+    pub cost: f64,
     pub verdict: Verdict,
 }
 
 impl Assessed {
-    /// The start tangent angle: the cubic's phi, or for a parabola the angle of its start
-    /// tangent line, in [0, pi] (rad).
+    /// The start tangent angle in world axes: the cubic's phi, or for a parabola the
+    /// angle of its start tangent line, in [0, pi) (rad).
     pub fn start_angle(&self) -> f64 {
-        self.spec.phi.unwrap_or_else(|| self.curve.start_angle())
+        self.spec.phi.map_or_else(|| self.curve.start_angle(), |phi| (phi + self.spec.frame).rem_euclid(PI))
     }
 }
 
@@ -114,10 +144,7 @@ impl Assessed {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Candidate {
     /// Its computation is singular: never evaluated.
-    Singular {
-        spec: Spec,
-        why: Singularity,
-    },
+    Singular { spec: Spec, why: Singularity },
     Assessed(Assessed),
 }
 
@@ -145,16 +172,24 @@ pub struct Plan {
     pub reference: Reference,
 }
 
-/// Start distance under which the controlled point counts as on its goal (m).
+/// Start distance under which the shaped point counts as on its goal (m).
 const ON_GOAL: f64 = 1e-6;
-/// Slope errors closer than this tie (rad).
+/// Costs closer than this tie; ties go to the shorter path.
 const TIE: f64 = 1e-9;
-/// RK4 steps of the nominal run that checks the limits.
-const NOMINAL_STEPS: usize = 1000;
+/// Steps of the nominal motion that checks the limits.
+const NOMINAL_STEPS: usize = 200;
+/// The frames: the paper's and the world axes turned by 15, 30, ..., 165 deg.
+const FRAMES: usize = 12;
+/// l |kappa| above which a heading-exact candidate counts as a near-cusp.
+pub const NEAR_CUSP: f64 = 2.0;
+/// Weights of the heading-exact cost: mismatch (rad) + CURVATURE_WEIGHT l max|kappa| +
+/// LENGTH_WEIGHT (L / D - 1).
+pub const CURVATURE_WEIGHT: f64 = 0.5;
+pub const LENGTH_WEIGHT: f64 = 0.2;
 
 /// The cubics' start-angle grid: 0, delta, 2 delta, ... up to pi.
 fn phi_grid(step: f64) -> impl Iterator<Item = f64> {
-    let count = (std::f64::consts::PI / step + 1e-9).floor() as usize;
+    let count = (PI / step + 1e-9).floor() as usize;
     (0..=count).map(move |k| k as f64 * step)
 }
 
@@ -167,24 +202,6 @@ fn direction_at_goal(curve: &Curve, theta_f: f64) -> Direction {
     }
 }
 
-/// Evaluates one candidate of a pass.
-fn assess(spec: Spec, start: Vec2, theta_f: f64, options: &Options) -> Candidate {
-    let curve = match Curve::new(spec.family, start, theta_f, spec.phi.unwrap_or(0.0)) {
-        Ok(curve) => curve,
-        Err(why) => return Candidate::Singular { spec, why },
-    };
-    let length = curve.length();
-    let verdict = if direction_at_goal(&curve, theta_f) != spec.pass {
-        Verdict::WrongDirection
-    } else if length > options.length_factor * start.norm() {
-        Verdict::TooLong
-    } else {
-        Verdict::Admissible
-    };
-    let slope_error = line_angle(curve.derivative(1.0 - options.lookahead), u(theta_f));
-    Candidate::Assessed(Assessed { spec, curve, length, slope_error, verdict })
-}
-
 /// The controlled point's goal z_f for direction s (METHOD.md section 9).
 pub fn point_goal(goal: &Pose, l: f64, direction: Direction, target: Target) -> Vec2 {
     match target {
@@ -193,54 +210,170 @@ pub fn point_goal(goal: &Pose, l: f64, direction: Direction, target: Target) -> 
     }
 }
 
-/// Plans from `start` at time `t0` to `config.goal` for a controlled point at distance
-/// `config.l`, arriving `config.tau` seconds after `t0`.
+/// The heading that travels along `travel` in direction s.
+fn heading_along(travel: Vec2, direction: Direction) -> f64 {
+    match direction {
+        Direction::Forward => travel.angle(),
+        Direction::Backward => travel.angle() + PI,
+    }
+}
+
+/// What one planning run needs of its inputs.
+struct Task<'a> {
+    start: Pose,
+    config: &'a Config,
+    t0: f64,
+    limited: bool,
+}
+
+impl Task<'_> {
+    fn options(&self) -> &Options {
+        &self.config.planner
+    }
+
+    fn reference(&self, curve: Curve, pass: Direction) -> Reference {
+        let (goal, l, options) = (&self.config.goal, self.config.l, self.options());
+        let (goal, shape) = match options.kind {
+            PlannerKind::Paper => (point_goal(goal, l, pass, options.target), Shape::ControlledPoint),
+            PlannerKind::HeadingExact => (goal.position(), Shape::Axle { l }),
+        };
+        Reference { curve, goal, shape, t0: self.t0, tau: self.config.tau, law: options.time_law }
+    }
+
+    /// Evaluates one candidate whose shaped point starts at `rel` from its goal.
+    fn assess(&self, spec: Spec, rel: Vec2) -> Candidate {
+        let (config, options) = (self.config, self.options());
+        let theta_f = config.goal.theta;
+        let curve = match Curve::new(spec.family, rel, theta_f, spec.phi.unwrap_or(0.0), spec.frame) {
+            Ok(curve) => curve,
+            Err(why) => return Candidate::Singular { spec, why },
+        };
+        let spec = match options.kind {
+            PlannerKind::Paper => spec,
+            PlannerKind::HeadingExact => Spec { pass: direction_at_goal(&curve, theta_f), ..spec },
+        };
+        let length = curve.length();
+        let slope_error = line_angle(curve.derivative(1.0 - options.lookahead), u(theta_f));
+        let mismatch = wrap(heading_along(curve.derivative(0.0), spec.pass) - self.start.theta).abs();
+        let peak_curvature = curve.peak_curvature();
+        let bent = config.l * peak_curvature;
+        let cost = match options.kind {
+            PlannerKind::Paper => slope_error,
+            PlannerKind::HeadingExact => {
+                mismatch + CURVATURE_WEIGHT * bent + LENGTH_WEIGHT * (length / rel.norm() - 1.0)
+            }
+        };
+        let forced = match options.direction_mode {
+            DirectionMode::Auto => None,
+            DirectionMode::Forward => Some(Direction::Forward),
+            DirectionMode::Backward => Some(Direction::Backward),
+        };
+        let verdict = if direction_at_goal(&curve, theta_f) != spec.pass || forced.is_some_and(|d| d != spec.pass) {
+            Verdict::WrongDirection
+        } else if length > options.length_factor * rel.norm() {
+            Verdict::TooLong
+        } else if options.kind == PlannerKind::HeadingExact && bent > NEAR_CUSP {
+            Verdict::NearCusp
+        } else {
+            self.limits(curve, spec.pass)
+        };
+        Candidate::Assessed(Assessed { spec, curve, length, slope_error, mismatch, peak_curvature, cost, verdict })
+    }
+
+    /// Admissible, or over the limits with the shortest tau that fits (the peaks scale
+    /// with 1 / tau).
+    fn limits(&self, curve: Curve, pass: Direction) -> Verdict {
+        if !self.limited {
+            return Verdict::Admissible;
+        }
+        let options = self.options();
+        let vp = VirtualPoint { l: self.config.l, direction: pass };
+        let (v_peak, omega_peak) = self.reference(curve, pass).peaks(&vp, self.start.theta, NOMINAL_STEPS);
+        let ratio = |peak: f64, limit: Option<f64>| limit.map_or(0.0, |m| peak / m);
+        let worst = ratio(v_peak, limit(options.v_max)).max(ratio(omega_peak, limit(options.omega_max)));
+        if worst > 1.0 {
+            Verdict::OverLimits { minimum_tau: self.config.tau * worst }
+        } else {
+            Verdict::Admissible
+        }
+    }
+
+    /// Every candidate of one frame, for the passes of the planner.
+    fn frame(&self, frame: f64, candidates: &mut Vec<Candidate>, closest: &mut f64) {
+        let (config, options) = (self.config, self.options());
+        let (start, goal, l) = (self.start, config.goal, config.l);
+        let passes: &[Direction] = match (options.kind, options.direction_mode) {
+            (PlannerKind::HeadingExact, _) | (_, DirectionMode::Forward) => &[Direction::Forward],
+            (_, DirectionMode::Auto) => &[Direction::Forward, Direction::Backward],
+            (_, DirectionMode::Backward) => &[Direction::Backward],
+        };
+        for &pass in passes {
+            let rel = match options.kind {
+                PlannerKind::Paper => {
+                    VirtualPoint { l, direction: pass }.point(&start) - point_goal(&goal, l, pass, options.target)
+                }
+                PlannerKind::HeadingExact => start.position() - goal.position(),
+            };
+            *closest = closest.min(rel.norm());
+            if rel.norm() < ON_GOAL {
+                continue;
+            }
+            let mut add = |family, phi| candidates.push(self.assess(Spec { family, phi, pass, frame }, rel));
+            add(Family::Qy, None);
+            add(Family::Qx, None);
+            let mut phis: Vec<f64> = phi_grid(options.phi_step).collect();
+            if options.kind == PlannerKind::HeadingExact {
+                // the cubic that leaves along the robot's heading: zero start mismatch
+                let along = (start.theta - frame).rem_euclid(PI);
+                if phis.iter().all(|p| (p - along).abs() > 1e-9) {
+                    phis.push(along);
+                }
+            }
+            for phi in phis {
+                add(Family::Cy, Some(phi));
+                add(Family::Cx, Some(phi));
+            }
+        }
+    }
+}
+
+/// Plans from `start` at time `t0` to `config.goal`, arriving `config.tau` seconds after
+/// `t0`. The paper's planner tries its own frame first and turned frames only when
+/// nothing there is admissible; the heading-exact planner always uses all twelve.
 pub fn plan(start: Pose, config: &Config, t0: f64) -> Result<Plan, Error> {
     validate(MEASURED_POSE, &start)?;
     config.validate()?;
     Parameter::StartTime.check(t0)?;
-    let (goal, l, options) = (config.goal, config.l, &config.planner);
-
-    let passes: &[Direction] = match options.direction_mode {
-        DirectionMode::Auto => &[Direction::Forward, Direction::Backward],
-        DirectionMode::Forward => &[Direction::Forward],
-        DirectionMode::Backward => &[Direction::Backward],
-    };
-    let mut candidates = Vec::with_capacity(80);
+    let options = &config.planner;
+    let limited = limit(options.v_max).is_some() || limit(options.omega_max).is_some();
+    let task = Task { start, config, t0, limited };
+    let mut candidates = Vec::with_capacity(match options.kind {
+        PlannerKind::Paper => 80,
+        PlannerKind::HeadingExact => FRAMES * 42,
+    });
     let mut closest = f64::INFINITY;
-    for &pass in passes {
-        let vp = VirtualPoint { l, direction: pass };
-        let rel = vp.point(&start) - point_goal(&goal, l, pass, options.target);
-        closest = closest.min(rel.norm());
-        if rel.norm() < ON_GOAL {
-            continue;
-        }
-        let mut add = |family, phi| candidates.push(assess(Spec { family, phi, pass }, rel, goal.theta, options));
-        add(Family::Qy, None);
-        add(Family::Qx, None);
-        for phi in phi_grid(options.phi_step) {
-            add(Family::Cy, Some(phi));
-            add(Family::Cx, Some(phi));
-        }
+    let turned = |k: usize| k as f64 * PI / FRAMES as f64;
+    let first = match options.kind {
+        PlannerKind::Paper => 1,
+        PlannerKind::HeadingExact => FRAMES,
+    };
+    for k in 0..first {
+        task.frame(turned(k), &mut candidates, &mut closest);
     }
     if candidates.is_empty() {
         return Err(Error::StartOnGoal { distance: closest });
     }
-
+    if select(&candidates).is_none() {
+        for k in first..FRAMES {
+            task.frame(turned(k), &mut candidates, &mut closest);
+        }
+    }
     let (selected, chosen) = select(&candidates).ok_or_else(|| no_candidate(&candidates, &start, config))?;
-    let direction = chosen.spec.pass;
-    let reference = Reference {
-        curve: chosen.curve,
-        goal: point_goal(&goal, l, direction, options.target),
-        t0,
-        tau: config.tau,
-        law: options.time_law,
-    };
-    check_limits(&reference, &VirtualPoint { l, direction }, start.theta, options)?;
+    let reference = task.reference(chosen.curve, chosen.spec.pass);
     Ok(Plan { candidates, selected, chosen, reference })
 }
 
-/// Algorithm 1: least slope error, ties to the shorter path.
+/// The least cost among the admissible candidates, ties to the shorter path.
 fn select(candidates: &[Candidate]) -> Option<(usize, Assessed)> {
     let mut best: Option<(usize, Assessed)> = None;
     for (i, c) in candidates.iter().enumerate() {
@@ -250,9 +383,7 @@ fn select(candidates: &[Candidate]) -> Option<(usize, Assessed)> {
         }
         let better = match &best {
             None => true,
-            Some((_, b)) => {
-                a.slope_error < b.slope_error - TIE || (a.slope_error <= b.slope_error + TIE && a.length < b.length)
-            }
+            Some((_, b)) => a.cost < b.cost - TIE || (a.cost <= b.cost + TIE && a.length < b.length),
         };
         if better {
             best = Some((i, *a));
@@ -261,39 +392,31 @@ fn select(candidates: &[Candidate]) -> Option<(usize, Assessed)> {
     best
 }
 
-/// The error when nothing is admissible: a lateral start is the method's known limit.
+/// The error when nothing is admissible: limits that no candidate meets name the
+/// shortest tau that some candidate would; a lateral start is the paper's known limit.
 fn no_candidate(candidates: &[Candidate], start: &Pose, config: &Config) -> Error {
+    let assessed = || candidates.iter().filter_map(Candidate::assessed);
+    let over = assessed()
+        .filter_map(|a| match a.verdict {
+            Verdict::OverLimits { minimum_tau } => Some(minimum_tau),
+            _ => None,
+        })
+        .fold(f64::INFINITY, f64::min);
+    if over.is_finite() {
+        return Error::TauTooShort { tau: config.tau, minimum_tau: over };
+    }
     let goal = config.goal;
     let offset = start.position() - goal.position();
     let along = offset.dot(u(goal.theta));
-    if along.abs() <= 2.0 * config.l {
+    let count = |verdict| assessed().filter(|a| a.verdict == verdict).count();
+    if along.abs() <= 2.0 * config.l && count(Verdict::NearCusp) == 0 {
         return Error::PureLateralOffset { along, across: offset.cross(u(goal.theta)).abs() };
     }
-    let count = |verdict| candidates.iter().filter(|c| c.assessed().map(|a| a.verdict) == verdict).count();
     Error::NoAdmissibleCandidate {
-        singular: count(None),
-        wrong_direction: count(Some(Verdict::WrongDirection)),
-        too_long: count(Some(Verdict::TooLong)),
+        singular: candidates.len() - assessed().count(),
+        wrong_direction: count(Verdict::WrongDirection),
+        too_long: count(Verdict::TooLong),
+        near_cusp: count(Verdict::NearCusp),
         length_factor: config.planner.length_factor,
     }
-}
-
-/// Refuses a plan the robot cannot follow within v_max / omega_max: the peak commands of
-/// the nominal motion scale with 1 / tau, so the shortest feasible tau follows directly.
-fn check_limits(reference: &Reference, vp: &VirtualPoint, theta0: f64, options: &Options) -> Result<(), Error> {
-    let (v_max, omega_max) = (limit(options.v_max), limit(options.omega_max));
-    if v_max.is_none() && omega_max.is_none() {
-        return Ok(());
-    }
-    let (mut v_peak, mut omega_peak) = (0.0f64, 0.0f64);
-    reference.nominal(vp, theta0, NOMINAL_STEPS, |_, _, w| {
-        v_peak = v_peak.max(w.v.abs());
-        omega_peak = omega_peak.max(w.omega.abs());
-    });
-    let ratio = |peak: f64, limit: Option<f64>| limit.map_or(0.0, |m| peak / m);
-    let worst = ratio(v_peak, v_max).max(ratio(omega_peak, omega_max));
-    if worst > 1.0 {
-        return Err(Error::TauTooShort { tau: reference.tau, minimum_tau: reference.tau * worst, v_peak, omega_peak });
-    }
-    Ok(())
 }

@@ -1,6 +1,7 @@
 //! The four candidate families of METHOD.md section 6 in one form: a free coordinate F
 //! running linearly from F0 to 0, and a dependent coordinate D = c1 F + c2 F^2 + c3 F^3.
-//! Coordinates are relative to the controlled point's goal z_f.
+//! Coordinates are relative to the goal of the shaped point, in a frame whose axes are
+//! the world's turned by alpha (METHOD.md 11.1; alpha = 0 is the paper's frame).
 
 use crate::geometry::{u, Vec2};
 use serde::{Deserialize, Serialize};
@@ -85,6 +86,9 @@ pub struct Curve {
     f0: f64,
     /// c1 (the goal slope), c2, c3.
     c: [f64; 3],
+    /// The frame's turn alpha (rad), and its (cos, sin).
+    alpha: f64,
+    turn: (f64, f64),
 }
 
 /// Slope d(dependent)/d(free) of direction `a`, or `None` where it is singular.
@@ -94,10 +98,13 @@ fn slope(axis: Axis, a: f64) -> Option<f64> {
 }
 
 impl Curve {
-    /// The candidate of `family` from `start` (relative to the goal) to the goal with
-    /// heading `theta_f`; `phi` is the cubic's start angle (ignored by parabolas).
-    pub fn new(family: Family, start: Vec2, theta_f: f64, phi: f64) -> Result<Curve, Singularity> {
+    /// The candidate of `family` from `start` (relative to the goal, world axes) to the
+    /// goal with heading `theta_f`, built in the frame turned by `alpha`; `phi` is the
+    /// cubic's start angle in that frame (ignored by parabolas).
+    pub fn new(family: Family, start: Vec2, theta_f: f64, phi: f64, alpha: f64) -> Result<Curve, Singularity> {
         let axis = family.free_axis();
+        let (sin_a, cos_a) = alpha.sin_cos();
+        let (start, theta_f) = (start.turned((cos_a, -sin_a)), theta_f - alpha);
         let g = slope(axis, theta_f).ok_or(Singularity::GoalHeading)?;
         let (f0, d0) = axis.split(start);
         if f0.abs() <= SINGULAR * start.norm() {
@@ -110,7 +117,12 @@ impl Curve {
         } else {
             [g, a / (f0 * f0), 0.0]
         };
-        Ok(Curve { free: axis, f0, c })
+        Ok(Curve { free: axis, f0, c, alpha, turn: (cos_a, sin_a) })
+    }
+
+    /// The frame's turn alpha (rad).
+    pub fn frame(&self) -> f64 {
+        self.alpha
     }
 
     fn free_at(&self, sigma: f64) -> f64 {
@@ -121,7 +133,7 @@ impl Curve {
     pub fn point(&self, sigma: f64) -> Vec2 {
         let f = self.free_at(sigma);
         let [c1, c2, c3] = self.c;
-        self.free.join(f, f * (c1 + f * (c2 + f * c3)))
+        self.free.join(f, f * (c1 + f * (c2 + f * c3))).turned(self.turn)
     }
 
     /// dP/dsigma.
@@ -129,14 +141,14 @@ impl Curve {
         let f = self.free_at(sigma);
         let [c1, c2, c3] = self.c;
         let slope = c1 + f * (2.0 * c2 + 3.0 * f * c3);
-        self.free.join(-self.f0, -self.f0 * slope)
+        self.free.join(-self.f0, -self.f0 * slope).turned(self.turn)
     }
 
     /// d^2P/dsigma^2.
     pub fn second_derivative(&self, sigma: f64) -> Vec2 {
         let f = self.free_at(sigma);
         let [_, c2, c3] = self.c;
-        self.free.join(0.0, self.f0 * self.f0 * (2.0 * c2 + 6.0 * f * c3))
+        self.free.join(0.0, self.f0 * self.f0 * (2.0 * c2 + 6.0 * f * c3)).turned(self.turn)
     }
 
     /// Signed curvature (1/m), positive turning left along the direction of travel.
@@ -164,7 +176,12 @@ impl Curve {
             .sum()
     }
 
-    /// Angle of the tangent line at the start, in [0, pi).
+    /// The largest |curvature| (1/m) over 129 evenly spaced points.
+    pub fn peak_curvature(&self) -> f64 {
+        (0..=128).map(|k| self.curvature(k as f64 / 128.0).abs()).fold(0.0, f64::max)
+    }
+
+    /// Angle of the tangent line at the start (world axes), in [0, pi).
     pub fn start_angle(&self) -> f64 {
         let d = self.derivative(0.0);
         d.y.atan2(d.x).rem_euclid(std::f64::consts::PI)
@@ -179,17 +196,17 @@ mod tests {
     #[test]
     fn straight_line_length_is_exact() {
         // start on the goal's heading line: the parabola degenerates to the line
-        let c = Curve::new(Family::Qy, Vec2::new(-3.0, -4.0), (4.0f64).atan2(3.0), 0.0).unwrap();
+        let c = Curve::new(Family::Qy, Vec2::new(-3.0, -4.0), (4.0f64).atan2(3.0), 0.0, 0.0).unwrap();
         assert!((c.length() - 5.0).abs() < 1e-12);
     }
 
     #[test]
     fn singular_inputs_are_refused() {
         let z = Vec2::new(1.0, 1.0);
-        assert_eq!(Curve::new(Family::Qy, z, FRAC_PI_2, 0.0), Err(Singularity::GoalHeading));
-        assert_eq!(Curve::new(Family::Qx, z, 0.0, 0.0), Err(Singularity::GoalHeading));
-        assert_eq!(Curve::new(Family::Cy, Vec2::new(0.0, 2.0), 0.3, 0.1), Err(Singularity::StartOnAxis));
-        assert_eq!(Curve::new(Family::Cy, z, 0.3, 9.0 * 10f64.to_radians()), Err(Singularity::StartAngle));
-        assert_eq!(Curve::new(Family::Cx, z, 0.3, std::f64::consts::PI), Err(Singularity::StartAngle));
+        assert_eq!(Curve::new(Family::Qy, z, FRAC_PI_2, 0.0, 0.0), Err(Singularity::GoalHeading));
+        assert_eq!(Curve::new(Family::Qx, z, 0.0, 0.0, 0.0), Err(Singularity::GoalHeading));
+        assert_eq!(Curve::new(Family::Cy, Vec2::new(0.0, 2.0), 0.3, 0.1, 0.0), Err(Singularity::StartOnAxis));
+        assert_eq!(Curve::new(Family::Cy, z, 0.3, 9.0 * 10f64.to_radians(), 0.0), Err(Singularity::StartAngle));
+        assert_eq!(Curve::new(Family::Cx, z, 0.3, std::f64::consts::PI, 0.0), Err(Singularity::StartAngle));
     }
 }

@@ -24,6 +24,7 @@ struct Outputs {
     direction: i32,
     family: i32,
     phi: f64,
+    frame_angle: f64,
     path_length: f64,
 }
 
@@ -76,6 +77,7 @@ impl PoseRegulator {
             direction: path.spec.pass.code(),
             family: path.spec.family.code(),
             phi: path.start_angle(),
+            frame_angle: path.spec.frame,
             path_length: path.length,
         }
     }
