@@ -6,11 +6,17 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use posereg::controller::Sample;
 use posereg::plant::Disturbance;
 use posereg::virtual_point::VirtualPoint;
-use posereg::{paper, plan, simulate, Command, Config, Controller, Direction, Gains, Pose, Unicycle, Vec2};
+use posereg::{
+    paper, plan, simulate, Command, Config, Controller, Direction, Gains, PlannerKind, Pose, Unicycle, Vec2,
+};
 use std::hint::black_box;
 
 fn planning(c: &mut Criterion) {
-    let config = Config { goal: Pose::new(0.0, 0.0, 150f64.to_radians()), ..Config::default() };
+    let mut config = Config { goal: Pose::new(0.0, 0.0, 150f64.to_radians()), ..Config::default() };
+    c.bench_function("plan: heading-exact, all 6 frames (252 candidates)", |b| {
+        b.iter(|| plan(black_box(paper::START), black_box(&config), 0.0).unwrap())
+    });
+    config.planner.kind = PlannerKind::Paper;
     c.bench_function("plan: paper start, 40 candidates a pass", |b| {
         b.iter(|| plan(black_box(paper::START), black_box(&config), 0.0).unwrap())
     });
@@ -39,9 +45,13 @@ fn closed_loop(c: &mut Criterion) {
 
 fn worst_cases(c: &mut Criterion) {
     let mut config = Config { goal: Pose::new(0.0, 0.0, 150f64.to_radians()), ..Config::default() };
-    config.planner.phi_step = 0.1f64.to_radians();
+    config.planner.phi_step = 1f64.to_radians();
     config.planner.v_max = 100.0;
-    c.bench_function("worst plan: phi_step 0.1 deg (3606 candidates), limits checked", |b| {
+    c.bench_function("worst plan: heading-exact, phi_step 1 deg (6 frames, 2196 candidates), limits checked", |b| {
+        b.iter(|| plan(black_box(paper::START), black_box(&config), 0.0).unwrap())
+    });
+    config.planner.kind = PlannerKind::Paper;
+    c.bench_function("worst plan: paper, phi_step 1 deg (728 candidates), limits checked", |b| {
         b.iter(|| plan(black_box(paper::START), black_box(&config), 0.0).unwrap())
     });
     let wave = Disturbance { offset: 0.1, amplitude: 0.05, frequency: 100.0 };

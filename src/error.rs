@@ -20,11 +20,14 @@ pub enum Error {
     EmptyRun { start_time: f64, stop_time: f64 },
     /// The controlled point already sits on its goal: there is no path to plan.
     StartOnGoal { distance: f64 },
-    /// The start lies beside the goal, across its heading: every family is singular
-    /// or too long (the paper's own limit).
-    PureLateralOffset { along: f64, across: f64 },
     /// Candidates exist but none passes Algorithms 1 and 2.
-    NoAdmissibleCandidate { singular: usize, wrong_direction: usize, too_long: usize, near_cusp: usize, length_factor: f64 },
+    NoAdmissibleCandidate {
+        singular: usize,
+        wrong_direction: usize,
+        too_long: usize,
+        near_cusp: usize,
+        length_factor: f64,
+    },
     /// With the given limits no candidate can be followed in tau.
     TauTooShort { tau: f64, minimum_tau: f64 },
 }
@@ -55,12 +58,6 @@ impl fmt::Display for Error {
                 f,
                 "the start is already on the goal (the controlled point is {distance:.3e} m from it): \
                  there is no path to plan; move the goal or the start"
-            ),
-            Error::PureLateralOffset { along, across } => write!(
-                f,
-                "the start is beside the goal, across its heading ({across:.3} m sideways, {along:.3} m along it): \
-                 every path family is singular or too long there (the method's own limit); \
-                 start from further behind or ahead of the goal, or plan through an intermediate pose"
             ),
             Error::NoAdmissibleCandidate { singular, wrong_direction, too_long, near_cusp, length_factor } => write!(
                 f,

@@ -82,7 +82,26 @@ pub fn results_runs() -> Vec<(String, Vec<(&'static str, Scenario)>)> {
         s.plant.d2 = Disturbance { amplitude: 0.05, frequency: 0.05, ..s.plant.d2 };
         rows.push((format!("d(t) = d0 + 0.05 sin(2 pi 0.05 t), goal {goal} deg"), vec![("STC", s)]));
     }
-    rows.push(("default (goal 0, target axle)".into(), vec![("PIC", Scenario::default())]));
+    let exact = |mut s: Scenario| {
+        s.config.planner.kind = PlannerKind::HeadingExact;
+        s
+    };
+    for goal in FOUR_GOALS_DEG {
+        rows.push((
+            format!("heading-exact planner: start (3, 2, 180 deg), goal {goal} deg"),
+            both(&|g| exact(four_goals(goal, g))),
+        ));
+    }
+    for start in FOUR_STARTS {
+        let (x, y, theta) = start;
+        rows.push((
+            format!(
+                "heading-exact planner: goal (0, 0, 90 deg), tau 15 s, gains x2, 1 ms: start ({x}, {y}, {theta} deg)"
+            ),
+            both(&|g| exact(four_starts(start, g))),
+        ));
+    }
+    rows.push(("default (heading-exact planner, goal 0)".into(), vec![("PIC", Scenario::default())]));
     rows
 }
 
@@ -99,10 +118,14 @@ pub fn results_table() -> Result<String, crate::Error> {
         let controllers = runs.iter().map(|(c, _)| *c).collect::<Vec<_>>().join(" / ");
         let path = &summaries[0].path;
         let phi = path.spec.phi.map(|p| format!(" {:.0} deg", p.to_degrees())).unwrap_or_default();
+        let frame = match path.spec.frame {
+            0.0 => String::new(),
+            alpha => format!(" in the {:.0} deg frame", alpha.to_degrees()),
+        };
         table += &format!(
-            "| {label} | {controllers} | {} m | {} deg | {} cm2 | {} cm | {}{phi}, {} |\n",
+            "| {label} | {controllers} | {} m | {} deg | {} cm2 | {} cm | {}{phi}{frame}, {} |\n",
             join(&|s| format!("{:.1e}", s.end.position)),
-            join(&|s| format!("{:+.2}", s.end.heading.to_degrees())),
+            join(&|s| format!("{:+.3}", s.end.heading.to_degrees())),
             join(&|s| format!("{:.3}", s.mse * 1e4)),
             join(&|s| format!("{:.2}", s.max_error * 1e2)),
             path.spec.family.label(),

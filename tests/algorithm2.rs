@@ -11,9 +11,9 @@
 use posereg::geometry::{wrap, Pose};
 use posereg::planner::path::Curve;
 use posereg::planner::{plan, point_goal, Target, Verdict};
-use posereg::reference::{Reference, TimeLaw};
+use posereg::reference::{Reference, Shape, TimeLaw};
 use posereg::virtual_point::VirtualPoint;
-use posereg::{Candidate, Config};
+use posereg::{Candidate, Config, PlannerKind};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 
@@ -22,9 +22,6 @@ const L: f64 = 0.1;
 /// candidate: the right direction ends near theta_f (worst seen 37.8 deg), the wrong one
 /// would end near theta_f + 180 deg.
 const FACING: f64 = 45.0;
-/// |cos| of the bearing from the goal's heading line under which a start counts as
-/// lateral (within about 14 deg of the lateral line).
-const LATERAL: f64 = 0.25;
 
 fn gentle(curve: &Curve) -> bool {
     (0..=400).all(|k| L * curve.curvature(k as f64 / 400.0).abs() <= 0.9)
@@ -35,6 +32,7 @@ fn check(start: Pose, theta_f: f64, target: Target) -> Result<(usize, usize, f64
     let goal = Pose::new(0.0, 0.0, theta_f);
     let mut config = Config { goal, l: L, ..Config::default() };
     config.planner.target = target;
+    config.planner.kind = PlannerKind::Paper;
     let p = plan(start, &config, 0.0).map_err(|e| TestCaseError::fail(format!("{start:?} to {goal:?}: {e}")))?;
     let kept: Vec<_> =
         p.candidates.iter().filter_map(Candidate::assessed).filter(|c| c.verdict == Verdict::Admissible).collect();
@@ -45,6 +43,7 @@ fn check(start: Pose, theta_f: f64, target: Target) -> Result<(usize, usize, f64
         let reference = Reference {
             curve: c.curve,
             goal: point_goal(&goal, L, pass, target),
+            shape: Shape::ControlledPoint,
             t0: 0.0,
             tau: 30.0,
             law: TimeLaw::Quintic,
@@ -73,9 +72,6 @@ proptest! {
         r in 1.0..6.0f64, bearing in -PI..PI, theta0 in -PI..PI, theta_f in -PI..PI, axle in any::<bool>(),
     ) {
         let start = Pose::new(r * bearing.cos(), r * bearing.sin(), theta0);
-        // starts beside the goal, across its heading, or near that line, are the paper's
-        // known limit (planning refuses them); METHOD.md 11.1 lifts it
-        prop_assume!((bearing - theta_f).cos().abs() > LATERAL);
         check(start, theta_f, if axle { Target::Axle } else { Target::VirtualPoint })?;
     }
 }

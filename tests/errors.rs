@@ -3,7 +3,7 @@
 
 use posereg::parameters::{Param, REGULATOR};
 use posereg::plant::Disturbance;
-use posereg::{plan, simulate, Config, DirectionMode, Gains, Options, Pose, Scenario, Target};
+use posereg::{plan, simulate, Config, DirectionMode, Gains, Options, PlannerKind, Pose, Scenario, Target};
 use posereg::{Error, Parameter};
 use std::f64::consts::PI;
 
@@ -86,6 +86,11 @@ fn bad_option_codes_are_named() {
     assert_eq!(real.set_real(&mut Config::default(), 1.0), Err(Error::NotReal { parameter: Parameter::Controller }));
 }
 
+/// The paper's planner with these options.
+fn paper(options: Options) -> Options {
+    Options { kind: PlannerKind::Paper, ..options }
+}
+
 fn plan_error(start: Pose, goal: Pose, options: Options) -> Error {
     let config = Config { goal, planner: options, ..Config::default() };
     plan(start, &config, 0.0).expect_err("planning must fail")
@@ -93,33 +98,41 @@ fn plan_error(start: Pose, goal: Pose, options: Options) -> Error {
 
 #[test]
 fn start_on_the_goal() {
-    let e = plan_error(Pose::new(1.0, 2.0, 0.5), Pose::new(1.0, 2.0, 0.5), Options::default());
-    assert!(matches!(e, Error::StartOnGoal { .. }), "{e}");
-    assert!(e.to_string().contains("already on the goal"));
+    for kind in [PlannerKind::Paper, PlannerKind::HeadingExact] {
+        let options = Options { kind, ..Options::default() };
+        let e = plan_error(Pose::new(1.0, 2.0, 0.5), Pose::new(1.0, 2.0, 0.5), options);
+        assert!(matches!(e, Error::StartOnGoal { .. }), "{e}");
+        assert!(e.to_string().contains("already on the goal"));
+    }
     // the controlled point l ahead is on the goal: only the forward pass is empty
     let on_forward =
-        Options { target: Target::VirtualPoint, direction_mode: DirectionMode::Forward, ..Options::default() };
+        paper(Options { target: Target::VirtualPoint, direction_mode: DirectionMode::Forward, ..Options::default() });
     let e = plan_error(Pose::new(-0.1, 0.0, 0.0), Pose::new(0.0, 0.0, 1.0), on_forward);
     assert!(matches!(e, Error::StartOnGoal { .. }), "{e}");
 }
 
 #[test]
-fn pure_lateral_offset() {
-    // beside the goal, same heading: every family is singular
-    let e = plan_error(Pose::new(0.0, 2.0, 0.0), Pose::new(0.0, 0.0, 0.0), Options::default());
-    assert!(matches!(e, Error::PureLateralOffset { .. }), "{e}");
-    assert!(e.to_string().contains("beside the goal"));
-    let e = plan_error(Pose::new(-1.5, 0.0, PI / 2.0), Pose::new(0.0, 0.0, PI / 2.0), Options::default());
-    assert!(matches!(e, Error::PureLateralOffset { .. }), "{e}");
+fn pure_lateral_offsets_get_a_plan_from_a_turned_frame() {
+    // beside the goal, across its heading: every family of the paper's frame is singular
+    for kind in [PlannerKind::Paper, PlannerKind::HeadingExact] {
+        for (start, goal) in [
+            (Pose::new(0.0, 2.0, 0.0), Pose::new(0.0, 0.0, 0.0)),
+            (Pose::new(-1.5, 0.0, PI / 2.0), Pose::new(0.0, 0.0, PI / 2.0)),
+        ] {
+            let config = Config { goal, planner: Options { kind, ..Options::default() }, ..Config::default() };
+            let p = plan(start, &config, 0.0).unwrap_or_else(|e| panic!("{kind:?} {start:?}: {e}"));
+            assert_ne!(p.chosen.spec.frame, 0.0, "{kind:?}: a turned frame");
+        }
+    }
 }
 
 #[test]
 fn no_admissible_candidate() {
-    let straight_only = Options { length_factor: 1.0, ..Options::default() };
+    let straight_only = paper(Options { length_factor: 1.0, ..Options::default() });
     let e = plan_error(Pose::new(3.0, 2.0, PI), Pose::new(0.0, 0.0, 0.0), straight_only);
     match e {
-        Error::NoAdmissibleCandidate { singular, wrong_direction, too_long, .. } => {
-            assert_eq!(singular + wrong_direction + too_long, 80);
+        Error::NoAdmissibleCandidate { singular, wrong_direction, too_long, near_cusp, .. } => {
+            assert_eq!(singular + wrong_direction + too_long + near_cusp, 6 * 80, "all six frames were tried");
             assert!(too_long > 0);
         }
         e => panic!("{e}"),
@@ -130,11 +143,38 @@ fn no_admissible_candidate() {
 fn tau_too_short_names_the_shortest_feasible_tau() {
     let start = Pose::new(3.0, 2.0, PI);
     let goal = Pose::new(0.0, 0.0, 0.0);
-    let limited = Options { v_max: 0.1, omega_max: 3.0, ..Options::default() };
-    let Error::TauTooShort { minimum_tau, v_peak, .. } = plan_error(start, goal, limited) else { panic!() };
-    assert!(v_peak > 0.1 && minimum_tau > 30.0, "{v_peak} {minimum_tau}");
-    let config = Config { tau: minimum_tau * 1.01, goal, planner: limited, ..Config::default() };
-    plan(start, &config, 0.0).expect("a slightly longer tau is feasible");
-    let config = Config { tau: minimum_tau * 0.99, goal, planner: limited, ..Config::default() };
-    assert!(matches!(plan(start, &config, 0.0), Err(Error::TauTooShort { .. })));
+    for kind in [PlannerKind::Paper, PlannerKind::HeadingExact] {
+        let limited = Options { kind, v_max: 0.1, omega_max: 3.0, ..Options::default() };
+        let e = plan_error(start, goal, limited);
+        let Error::TauTooShort { minimum_tau, .. } = e else { panic!("{kind:?}: {e}") };
+        assert!(minimum_tau > 30.0, "{kind:?}: {minimum_tau}");
+        assert!(e.to_string().contains(&format!("tau >= {minimum_tau:.3} s")), "{e}");
+        let config = Config { tau: minimum_tau * 1.01, goal, planner: limited, ..Config::default() };
+        plan(start, &config, 0.0).unwrap_or_else(|e| panic!("{kind:?}: a slightly longer tau is feasible: {e}"));
+        let config = Config { tau: minimum_tau * 0.99, goal, planner: limited, ..Config::default() };
+        assert!(matches!(plan(start, &config, 0.0), Err(Error::TauTooShort { .. })), "{kind:?}");
+    }
+}
+
+#[test]
+fn the_limits_choose_among_the_candidates_not_only_check_the_chosen_one() {
+    // a limit that the cost-optimal candidate breaks but another meets: a plan, within it
+    let start = Pose::new(3.0, 2.0, PI);
+    let goal = Pose::new(0.0, 0.0, 150f64.to_radians());
+    for kind in [PlannerKind::Paper, PlannerKind::HeadingExact] {
+        let free = Config { goal, planner: Options { kind, ..Options::default() }, ..Config::default() };
+        let best = plan(start, &free, 0.0).unwrap();
+        let vp = posereg::virtual_point::VirtualPoint { l: free.l, direction: best.chosen.spec.pass };
+        let (_, omega_peak) = best.reference.peaks(&vp, start.theta, 200);
+        let mut limited = free;
+        limited.planner.omega_max = omega_peak * 0.9;
+        match plan(start, &limited, 0.0) {
+            Ok(p) => {
+                let vp = posereg::virtual_point::VirtualPoint { l: free.l, direction: p.chosen.spec.pass };
+                assert!(p.reference.peaks(&vp, start.theta, 200).1 <= limited.planner.omega_max * (1.0 + 1e-12));
+                assert_ne!(p.selected, best.selected, "{kind:?}: another candidate");
+            }
+            Err(e) => assert!(matches!(e, Error::TauTooShort { .. }), "{kind:?}: {e}"),
+        }
+    }
 }

@@ -1,5 +1,6 @@
-//! Every candidate family passes through its start and the goal with the right
-//! tangents; singular inputs are refused, never evaluated (METHOD.md section 6).
+//! Every candidate family, in the paper's frame and in turned ones, passes through its
+//! start and the goal with the right tangents; singular inputs are refused, never
+//! evaluated (METHOD.md sections 6 and 11.1).
 
 use posereg::geometry::{u, Vec2};
 use posereg::planner::path::{Curve, Family, Singularity};
@@ -13,15 +14,15 @@ fn parallel(a: Vec2, b: Vec2) -> bool {
     a.cross(b).abs() <= 1e-9 * a.norm() * b.norm()
 }
 
-fn check_curve(family: Family, start: Vec2, theta_f: f64, phi: f64) -> Result<(), TestCaseError> {
-    match Curve::new(family, start, theta_f, phi) {
+fn check_curve(family: Family, start: Vec2, theta_f: f64, phi: f64, alpha: f64) -> Result<(), TestCaseError> {
+    match Curve::new(family, start, theta_f, phi, alpha) {
         Ok(c) => {
             let scale = start.norm();
             prop_assert!((c.point(0.0) - start).norm() <= 1e-9 * scale, "start {:?} vs {:?}", c.point(0.0), start);
-            prop_assert_eq!(c.point(1.0), Vec2::ZERO);
+            prop_assert!(c.point(1.0).norm() <= 1e-15 * scale, "goal {:?}", c.point(1.0));
             prop_assert!(parallel(c.derivative(1.0), u(theta_f)), "goal tangent {:?}", c.derivative(1.0));
             if family.is_cubic() {
-                prop_assert!(parallel(c.derivative(0.0), u(phi)), "start tangent {:?}", c.derivative(0.0));
+                prop_assert!(parallel(c.derivative(0.0), u(phi + alpha)), "start tangent {:?}", c.derivative(0.0));
             }
             let length = c.length();
             prop_assert!(length.is_finite() && length >= scale * (1.0 - 1e-9), "length {length} < {scale}");
@@ -31,11 +32,14 @@ fn check_curve(family: Family, start: Vec2, theta_f: f64, phi: f64) -> Result<()
             }
         }
         Err(why) => {
+            // the conditions hold in the turned frame
             let axis_x = matches!(family, Family::Qy | Family::Cy);
             let along = |a: f64| if axis_x { a.cos() } else { a.sin() };
-            let free = if axis_x { start.x } else { start.y };
+            let local =
+                Vec2::new(start.x * alpha.cos() + start.y * alpha.sin(), start.y * alpha.cos() - start.x * alpha.sin());
+            let free = if axis_x { local.x } else { local.y };
             let singular = match why {
-                Singularity::GoalHeading => along(theta_f).abs() < 1e-9,
+                Singularity::GoalHeading => along(theta_f - alpha).abs() < 1e-9,
                 Singularity::StartOnAxis => free.abs() <= 1e-9 * start.norm(),
                 Singularity::StartAngle => family.is_cubic() && along(phi).abs() < 1e-9,
             };
@@ -50,12 +54,34 @@ proptest! {
 
     #[test]
     fn candidates_join_start_and_goal_with_the_right_tangents(
-        x in -10.0..10.0f64, y in -10.0..10.0f64, theta_f in -PI..PI, k in 0usize..=18,
+        x in -10.0..10.0f64, y in -10.0..10.0f64, theta_f in -PI..PI, k in 0usize..=18, frame in 0usize..6,
     ) {
         prop_assume!(x.hypot(y) > 1e-3);
         let phi = k as f64 * 10f64.to_radians();
         for family in FAMILIES {
-            check_curve(family, Vec2::new(x, y), theta_f, phi)?;
+            check_curve(family, Vec2::new(x, y), theta_f, phi, frame as f64 * 15f64.to_radians())?;
+        }
+    }
+
+    #[test]
+    fn a_frame_turned_90_deg_more_swaps_the_families(
+        x in -10.0..10.0f64, y in -10.0..10.0f64, theta_f in -PI..PI, phi in 0.0..PI, alpha in 0.0..FRAC_PI_2,
+    ) {
+        // why the planner stops at 75 deg: frames 90, ..., 165 deg repeat its curves
+        prop_assume!(x.hypot(y) > 1e-3);
+        let start = Vec2::new(x, y);
+        let turned = (phi + FRAC_PI_2).rem_euclid(PI);
+        for (family, swapped) in [(Family::Qy, Family::Qx), (Family::Qx, Family::Qy), (Family::Cy, Family::Cx), (Family::Cx, Family::Cy)] {
+            let (Ok(a), Ok(b)) = (
+                Curve::new(family, start, theta_f, phi, alpha),
+                Curve::new(swapped, start, theta_f, turned, alpha + FRAC_PI_2),
+            ) else {
+                continue;
+            };
+            for k in 0..=10 {
+                let s = k as f64 / 10.0;
+                prop_assert!((a.point(s) - b.point(s)).norm() <= 1e-9 * (1.0 + start.norm()), "{family:?} at {s}");
+            }
         }
     }
 
@@ -68,7 +94,7 @@ proptest! {
         let start = match on_axis { 0 => Vec2::new(0.0, y), 1 => Vec2::new(x, 0.0), _ => Vec2::new(x, y) };
         prop_assume!(start.norm() > 1e-3);
         for family in FAMILIES {
-            check_curve(family, start, theta_f, phi)?;
+            check_curve(family, start, theta_f, phi, 0.0)?;
         }
     }
 
@@ -95,7 +121,9 @@ proptest! {
 
 #[test]
 fn the_paper_grid_has_forty_candidates_a_pass() {
-    let p = plan(Pose::new(3.0, 2.0, PI), &Config::default(), 0.0).unwrap();
+    let mut config = Config::default();
+    config.planner.kind = posereg::PlannerKind::Paper;
+    let p = plan(Pose::new(3.0, 2.0, PI), &config, 0.0).unwrap();
     assert_eq!(p.candidates.len(), 80);
     // theta_f = 0: both Q_x and C_x are singular (sin theta_f = 0), and C_y at phi = 90 deg
     let singular = p.candidates.iter().filter(|c| matches!(c, Candidate::Singular { .. })).count();

@@ -57,7 +57,7 @@ fn default_scenario_reaches_the_pose_with_the_axle_on_the_goal() {
 }
 
 use Direction::{Backward, Forward};
-use Family::{Cx, Cy, Qx};
+use Family::{Cx, Cy, Qx, Qy};
 
 /// Final position error (m), heading error (deg), MSE (cm2), max |e| (cm), the chosen
 /// family, phi (deg), direction.
@@ -65,7 +65,7 @@ type Pinned = (f64, f64, f64, f64, Family, Option<i32>, Direction);
 
 /// Every run of `paper::results_runs`, in order.
 #[rustfmt::skip]
-const PINNED: [Pinned; 23] = [
+const PINNED: [Pinned; 39] = [
     (2.34012e-6, 0.90870, 7.54626e-1, 4.07712e0, Cy, Some(60), Backward), // PIC
     (1.99099e-6, 0.90572, 1.37128e-1, 1.72798e0, Cy, Some(60), Backward), // STC
     (2.54803e-6, 1.47693, 7.54986e-1, 4.07776e0, Cy, Some(70), Forward), // PIC
@@ -88,7 +88,23 @@ const PINNED: [Pinned; 23] = [
     (9.52432e-6, 1.48240, 2.68265e-1, 2.05416e0, Cy, Some(70), Forward), // STC
     (3.45895e-6, 0.02101, 2.78756e-1, 2.05112e0, Cy, Some(20), Forward), // STC
     (2.61284e-6, -2.02594, 2.81363e-1, 2.06139e0, Cx, Some(10), Forward), // STC
-    (1.17453e-3, 0.67296, 7.54604e-1, 4.07709e0, Cy, Some(60), Backward), // PIC
+    (8.07027e-6, -0.00002, 1.16830e0, 6.01412e0, Cy, Some(70), Backward), // PIC
+    (3.70715e-6, -0.00412, 2.93947e-1, 6.01412e0, Cy, Some(70), Backward), // STC
+    (4.40365e-6, -0.00099, 7.54947e-1, 4.07717e0, Cy, Some(165), Forward), // PIC
+    (8.89669e-6, -0.00121, 1.24987e-1, 1.72690e0, Cy, Some(165), Forward), // STC
+    (2.78154e-6, 0.00028, 7.54847e-1, 4.07697e0, Cy, Some(150), Forward), // PIC
+    (5.65434e-6, 0.00529, 1.24856e-1, 1.72674e0, Cy, Some(150), Forward), // STC
+    (4.35203e-6, 0.00044, 7.53873e-1, 4.07527e0, Cy, Some(105), Forward), // PIC
+    (9.33714e-6, 0.00107, 1.22642e-1, 1.71542e0, Cy, Some(105), Forward), // STC
+    (8.28339e-7, 0.00007, 3.74231e-1, 2.34459e0, Qy, None, Forward), // PIC
+    (2.08321e-7, -0.00016, 8.97807e-3, 5.04994e-1, Qy, None, Forward), // STC
+    (8.52172e-7, 0.00020, 3.74244e-1, 2.34460e0, Cx, Some(45), Forward), // PIC
+    (4.88466e-7, 0.00012, 8.92981e-3, 5.03791e-1, Cx, Some(45), Forward), // STC
+    (1.10821e-6, -0.00038, 3.74297e-1, 2.34473e0, Cx, Some(120), Forward), // PIC
+    (6.24749e-7, -0.00002, 8.93609e-3, 5.03818e-1, Cx, Some(120), Forward), // STC
+    (2.50494e-6, -0.00004, 7.78014e-1, 6.01412e0, Cx, Some(160), Backward), // PIC
+    (1.98022e-7, -0.00017, 1.93971e-1, 6.01412e0, Cx, Some(160), Backward), // STC
+    (8.07027e-6, -0.00002, 1.16830e0, 6.01412e0, Cy, Some(70), Backward), // PIC
 ];
 
 #[test]
@@ -99,8 +115,29 @@ fn the_readme_numbers_hold() {
         .collect();
     assert_eq!(runs.len(), PINNED.len());
     let close = |a: f64, b: f64, relative: f64| (a - b).abs() <= relative * b.abs();
-    for ((label, s), (position, heading, mse, max_error, family, phi, direction)) in runs.iter().zip(PINNED) {
-        let m = run(label, s);
+    // every run first, each printed as its PINNED row, so one run re-pins after an
+    // intended change
+    let measured: Vec<Summary> = runs
+        .iter()
+        .map(|(label, s)| {
+            let m = run(label, s);
+            let spec = m.path.spec;
+            println!(
+                "pin: ({:.5e}, {:.5}, {:.5e}, {:.5e}, {:?}, {:?}, {:?}),",
+                m.end.position,
+                m.end.heading.to_degrees(),
+                m.mse * 1e4,
+                m.max_error * 1e2,
+                spec.family,
+                spec.phi.map(|p| p.to_degrees().round() as i32),
+                spec.pass
+            );
+            m
+        })
+        .collect();
+    for (((label, _), m), (position, heading, mse, max_error, family, phi, direction)) in
+        runs.iter().zip(&measured).zip(PINNED)
+    {
         assert!(
             close(m.end.position, position, 2e-3),
             "{label}: position {:.4e} m, pinned {position:.4e}",

@@ -140,7 +140,7 @@ fn plan_json(plan: &Plan) -> Value {
             };
             json!({"family": spec.family.label(), "phi": spec.phi, "frame": spec.frame, "pass": spec.pass,
                    "verdict": verdict, "length": assessed.map(|a| a.length), "slope_error": slope_error,
-                   "mismatch": assessed.map(|a| a.mismatch), "peak_curvature": assessed.map(|a| a.peak_curvature),
+                   "mismatch": assessed.and_then(|a| a.mismatch), "peak_curvature": assessed.and_then(|a| a.peak_curvature),
                    "cost": assessed.map(|a| a.cost)})
         })
         .collect();

@@ -97,7 +97,9 @@ pub enum Verdict {
     /// more than the robot can follow (METHOD.md 11.2).
     NearCusp,
     /// Its nominal peak commands exceed v_max or omega_max; it fits from this tau on.
-    OverLimits { minimum_tau: f64 },
+    OverLimits {
+        minimum_tau: f64,
+    },
     Admissible,
 }
 
@@ -122,10 +124,12 @@ pub struct Assessed {
     pub length: f64,
     /// Algorithm 1's slope error E (rad).
     pub slope_error: f64,
-    /// Angle between the robot's direction of travel s u(theta0) and the path's (rad).
-    pub mismatch: f64,
-    /// The largest |curvature| along the path (1/m).
-    pub peak_curvature: f64,
+    /// Angle between the robot's direction of travel s u(theta0) and the path's at the
+    /// start (rad); measured by the heading-exact planner only.
+    pub mismatch: Option<f64>,
+    /// The largest |curvature| along the path (1/m); measured by the heading-exact
+    /// planner only.
+    pub peak_curvature: Option<f64>,
     /// What the selection minimises: E for the paper's planner, the heading-exact cost
     /// otherwise.
     pub cost: f64,
@@ -144,7 +148,10 @@ impl Assessed {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Candidate {
     /// Its computation is singular: never evaluated.
-    Singular { spec: Spec, why: Singularity },
+    Singular {
+        spec: Spec,
+        why: Singularity,
+    },
     Assessed(Assessed),
 }
 
@@ -178,8 +185,12 @@ const ON_GOAL: f64 = 1e-6;
 const TIE: f64 = 1e-9;
 /// Steps of the nominal motion that checks the limits.
 const NOMINAL_STEPS: usize = 200;
-/// The frames: the paper's and the world axes turned by 15, 30, ..., 165 deg.
-const FRAMES: usize = 12;
+/// The frames: the paper's and the world axes turned by 15, 30, ..., 75 deg. Turning
+/// by 90 deg more only swaps the families (Q_x with Q_y, C_x with C_y): the frames
+/// 90, ..., 165 deg of METHOD.md 11.1 would repeat these curves.
+const FRAMES: usize = 6;
+/// The frames' turn step (rad).
+const FRAME_STEP: f64 = PI / 12.0;
 /// l |kappa| above which a heading-exact candidate counts as a near-cusp.
 pub const NEAR_CUSP: f64 = 2.0;
 /// Weights of the heading-exact cost: mismatch (rad) + CURVATURE_WEIGHT l max|kappa| +
@@ -254,14 +265,13 @@ impl Task<'_> {
         };
         let length = curve.length();
         let slope_error = line_angle(curve.derivative(1.0 - options.lookahead), u(theta_f));
-        let mismatch = wrap(heading_along(curve.derivative(0.0), spec.pass) - self.start.theta).abs();
-        let peak_curvature = curve.peak_curvature();
-        let bent = config.l * peak_curvature;
-        let cost = match options.kind {
-            PlannerKind::Paper => slope_error,
-            PlannerKind::HeadingExact => {
-                mismatch + CURVATURE_WEIGHT * bent + LENGTH_WEIGHT * (length / rel.norm() - 1.0)
-            }
+        let exact = options.kind == PlannerKind::HeadingExact;
+        let mismatch = exact.then(|| wrap(heading_along(curve.derivative(0.0), spec.pass) - self.start.theta).abs());
+        let peak_curvature = exact.then(|| curve.peak_curvature());
+        let bent = config.l * peak_curvature.unwrap_or(0.0);
+        let cost = match mismatch {
+            None => slope_error,
+            Some(mismatch) => mismatch + CURVATURE_WEIGHT * bent + LENGTH_WEIGHT * (length / rel.norm() - 1.0),
         };
         let forced = match options.direction_mode {
             DirectionMode::Auto => None,
@@ -272,7 +282,7 @@ impl Task<'_> {
             Verdict::WrongDirection
         } else if length > options.length_factor * rel.norm() {
             Verdict::TooLong
-        } else if options.kind == PlannerKind::HeadingExact && bent > NEAR_CUSP {
+        } else if bent > NEAR_CUSP {
             Verdict::NearCusp
         } else {
             self.limits(curve, spec.pass)
@@ -339,7 +349,7 @@ impl Task<'_> {
 
 /// Plans from `start` at time `t0` to `config.goal`, arriving `config.tau` seconds after
 /// `t0`. The paper's planner tries its own frame first and turned frames only when
-/// nothing there is admissible; the heading-exact planner always uses all twelve.
+/// nothing there is admissible; the heading-exact planner always uses all six.
 pub fn plan(start: Pose, config: &Config, t0: f64) -> Result<Plan, Error> {
     validate(MEASURED_POSE, &start)?;
     config.validate()?;
@@ -352,7 +362,7 @@ pub fn plan(start: Pose, config: &Config, t0: f64) -> Result<Plan, Error> {
         PlannerKind::HeadingExact => FRAMES * 42,
     });
     let mut closest = f64::INFINITY;
-    let turned = |k: usize| k as f64 * PI / FRAMES as f64;
+    let turned = |k: usize| k as f64 * FRAME_STEP;
     let first = match options.kind {
         PlannerKind::Paper => 1,
         PlannerKind::HeadingExact => FRAMES,
@@ -368,12 +378,13 @@ pub fn plan(start: Pose, config: &Config, t0: f64) -> Result<Plan, Error> {
             task.frame(turned(k), &mut candidates, &mut closest);
         }
     }
-    let (selected, chosen) = select(&candidates).ok_or_else(|| no_candidate(&candidates, &start, config))?;
+    let (selected, chosen) = select(&candidates).ok_or_else(|| no_candidate(&candidates, config))?;
     let reference = task.reference(chosen.curve, chosen.spec.pass);
     Ok(Plan { candidates, selected, chosen, reference })
 }
 
-/// The least cost among the admissible candidates, ties to the shorter path.
+/// The least cost among the admissible candidates, ties to the shorter path, and
+/// among equal curves to the first (the same curve can come from two frames).
 fn select(candidates: &[Candidate]) -> Option<(usize, Assessed)> {
     let mut best: Option<(usize, Assessed)> = None;
     for (i, c) in candidates.iter().enumerate() {
@@ -383,7 +394,7 @@ fn select(candidates: &[Candidate]) -> Option<(usize, Assessed)> {
         }
         let better = match &best {
             None => true,
-            Some((_, b)) => a.cost < b.cost - TIE || (a.cost <= b.cost + TIE && a.length < b.length),
+            Some((_, b)) => a.cost < b.cost - TIE || (a.cost <= b.cost + TIE && a.length < b.length - TIE),
         };
         if better {
             best = Some((i, *a));
@@ -393,8 +404,8 @@ fn select(candidates: &[Candidate]) -> Option<(usize, Assessed)> {
 }
 
 /// The error when nothing is admissible: limits that no candidate meets name the
-/// shortest tau that some candidate would; a lateral start is the paper's known limit.
-fn no_candidate(candidates: &[Candidate], start: &Pose, config: &Config) -> Error {
+/// shortest tau that some candidate would.
+fn no_candidate(candidates: &[Candidate], config: &Config) -> Error {
     let assessed = || candidates.iter().filter_map(Candidate::assessed);
     let over = assessed()
         .filter_map(|a| match a.verdict {
@@ -405,13 +416,7 @@ fn no_candidate(candidates: &[Candidate], start: &Pose, config: &Config) -> Erro
     if over.is_finite() {
         return Error::TauTooShort { tau: config.tau, minimum_tau: over };
     }
-    let goal = config.goal;
-    let offset = start.position() - goal.position();
-    let along = offset.dot(u(goal.theta));
     let count = |verdict| assessed().filter(|a| a.verdict == verdict).count();
-    if along.abs() <= 2.0 * config.l && count(Verdict::NearCusp) == 0 {
-        return Error::PureLateralOffset { along, across: offset.cross(u(goal.theta)).abs() };
-    }
     Error::NoAdmissibleCandidate {
         singular: candidates.len() - assessed().count(),
         wrong_direction: count(Verdict::WrongDirection),

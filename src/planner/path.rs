@@ -103,7 +103,7 @@ impl Curve {
     /// cubic's start angle in that frame (ignored by parabolas).
     pub fn new(family: Family, start: Vec2, theta_f: f64, phi: f64, alpha: f64) -> Result<Curve, Singularity> {
         let axis = family.free_axis();
-        let (sin_a, cos_a) = alpha.sin_cos();
+        let (sin_a, cos_a) = if alpha == 0.0 { (0.0, 1.0) } else { alpha.sin_cos() };
         let (start, theta_f) = (start.turned((cos_a, -sin_a)), theta_f - alpha);
         let g = slope(axis, theta_f).ok_or(Singularity::GoalHeading)?;
         let (f0, d0) = axis.split(start);
@@ -138,17 +138,14 @@ impl Curve {
 
     /// dP/dsigma.
     pub fn derivative(&self, sigma: f64) -> Vec2 {
-        let f = self.free_at(sigma);
-        let [c1, c2, c3] = self.c;
-        let slope = c1 + f * (2.0 * c2 + 3.0 * f * c3);
+        let slope = self.slopes(sigma).0;
         self.free.join(-self.f0, -self.f0 * slope).turned(self.turn)
     }
 
     /// d^2P/dsigma^2.
     pub fn second_derivative(&self, sigma: f64) -> Vec2 {
-        let f = self.free_at(sigma);
-        let [_, c2, c3] = self.c;
-        self.free.join(0.0, self.f0 * self.f0 * (2.0 * c2 + 6.0 * f * c3)).turned(self.turn)
+        let bend = self.slopes(sigma).1;
+        self.free.join(0.0, self.f0 * self.f0 * bend).turned(self.turn)
     }
 
     /// Signed curvature (1/m), positive turning left along the direction of travel.
@@ -171,14 +168,34 @@ impl Curve {
         (0..PANELS)
             .map(|k| {
                 let mid = (2 * k + 1) as f64 * half;
-                NODES.iter().map(|&(x, w)| w * self.derivative(mid + half * x).norm()).sum::<f64>() * half
+                NODES.iter().map(|&(x, w)| w * self.speed(mid + half * x)).sum::<f64>() * half
             })
             .sum()
     }
 
-    /// The largest |curvature| (1/m) over 129 evenly spaced points.
+    /// The slope D'(F) and the second derivative D''(F) of the graph at sigma.
+    fn slopes(&self, sigma: f64) -> (f64, f64) {
+        let f = self.free_at(sigma);
+        let [c1, c2, c3] = self.c;
+        (c1 + f * (2.0 * c2 + 3.0 * f * c3), 2.0 * c2 + 6.0 * f * c3)
+    }
+
+    /// |P'(sigma)| = |F0| sqrt(1 + D'^2), in the frame (turning keeps lengths).
+    fn speed(&self, sigma: f64) -> f64 {
+        let slope = self.slopes(sigma).0;
+        self.f0.abs() * (1.0 + slope * slope).sqrt()
+    }
+
+    /// The largest |curvature| (1/m) over 129 evenly spaced points: the graph's
+    /// |D''| / (1 + D'^2)^(3/2), which turning the frame keeps.
     pub fn peak_curvature(&self) -> f64 {
-        (0..=128).map(|k| self.curvature(k as f64 / 128.0).abs()).fold(0.0, f64::max)
+        (0..=128)
+            .map(|k| {
+                let (d1, d2) = self.slopes(k as f64 / 128.0);
+                let q = 1.0 + d1 * d1;
+                d2.abs() / (q * q.sqrt())
+            })
+            .fold(0.0, f64::max)
     }
 
     /// Angle of the tangent line at the start (world axes), in [0, pi).
