@@ -24,6 +24,7 @@ pub mod readme;
 pub mod reference;
 pub mod regulator;
 pub mod sim;
+pub mod suite;
 pub mod virtual_point;
 
 pub use codes::Enumeration;

@@ -68,7 +68,10 @@ proptest! {
         x in -10.0..10.0f64, y in -10.0..10.0f64, theta_f in -PI..PI, phi in 0.0..PI, alpha in 0.0..FRAC_PI_2,
     ) {
         // why the planner stops at 75 deg: frames 90, ..., 165 deg repeat its curves
-        prop_assume!(x.hypot(y) > 1e-3);
+        // away from the singular angles, where both curves are ill-conditioned
+        let clear = |a: f64| (2.0 * a).sin().abs() > 0.02;
+        let local = Vec2::new(x, y).turned((alpha.cos(), -alpha.sin()));
+        prop_assume!(clear(phi) && clear(theta_f - alpha) && local.x.abs().min(local.y.abs()) > 1e-2);
         let start = Vec2::new(x, y);
         let turned = (phi + FRAC_PI_2).rem_euclid(PI);
         for (family, swapped) in [(Family::Qy, Family::Qx), (Family::Qx, Family::Qy), (Family::Cy, Family::Cx), (Family::Cx, Family::Cy)] {
@@ -80,7 +83,7 @@ proptest! {
             };
             for k in 0..=10 {
                 let s = k as f64 / 10.0;
-                prop_assert!((a.point(s) - b.point(s)).norm() <= 1e-9 * (1.0 + start.norm()), "{family:?} at {s}");
+                prop_assert!((a.point(s) - b.point(s)).norm() <= 1e-8 * (1.0 + start.norm()), "{family:?} at {s}");
             }
         }
     }

@@ -6,7 +6,7 @@ fn the_generated_tables_are_up_to_date() {
     let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
     let fresh = posereg::readme::regenerate(&readme).unwrap();
     for (name, _) in posereg::readme::tables().unwrap() {
-        let (begin, end) = posereg::readme::markers(name);
+        let (begin, end) = posereg::readme::markers("cargo xtask results", name);
         let section = |text: &str| {
             text.split_once(&begin).and_then(|(_, rest)| rest.split_once(&end)).map(|(t, _)| t.to_string())
         };

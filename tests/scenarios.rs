@@ -57,7 +57,7 @@ fn default_scenario_reaches_the_pose_with_the_axle_on_the_goal() {
 }
 
 use Direction::{Backward, Forward};
-use Family::{Cx, Cy, Qx, Qy};
+use Family::{Cx, Cy, Qx};
 
 /// Final position error (m), heading error (deg), MSE (cm2), max |e| (cm), the chosen
 /// family, phi (deg), direction.
@@ -90,20 +90,20 @@ const PINNED: [Pinned; 39] = [
     (2.61284e-6, -2.02594, 2.81363e-1, 2.06139e0, Cx, Some(10), Forward), // STC
     (8.07027e-6, -0.00002, 1.16830e0, 6.01412e0, Cy, Some(70), Backward), // PIC
     (3.70715e-6, -0.00412, 2.93947e-1, 6.01412e0, Cy, Some(70), Backward), // STC
-    (4.40365e-6, -0.00099, 7.54947e-1, 4.07717e0, Cy, Some(165), Forward), // PIC
-    (8.89669e-6, -0.00121, 1.24987e-1, 1.72690e0, Cy, Some(165), Forward), // STC
-    (2.78154e-6, 0.00028, 7.54847e-1, 4.07697e0, Cy, Some(150), Forward), // PIC
-    (5.65434e-6, 0.00529, 1.24856e-1, 1.72674e0, Cy, Some(150), Forward), // STC
-    (4.35203e-6, 0.00044, 7.53873e-1, 4.07527e0, Cy, Some(105), Forward), // PIC
-    (9.33714e-6, 0.00107, 1.22642e-1, 1.71542e0, Cy, Some(105), Forward), // STC
-    (8.28339e-7, 0.00007, 3.74231e-1, 2.34459e0, Qy, None, Forward), // PIC
-    (2.08321e-7, -0.00016, 8.97807e-3, 5.04994e-1, Qy, None, Forward), // STC
-    (8.52172e-7, 0.00020, 3.74244e-1, 2.34460e0, Cx, Some(45), Forward), // PIC
-    (4.88466e-7, 0.00012, 8.92981e-3, 5.03791e-1, Cx, Some(45), Forward), // STC
-    (1.10821e-6, -0.00038, 3.74297e-1, 2.34473e0, Cx, Some(120), Forward), // PIC
-    (6.24749e-7, -0.00002, 8.93609e-3, 5.03818e-1, Cx, Some(120), Forward), // STC
-    (2.50494e-6, -0.00004, 7.78014e-1, 6.01412e0, Cx, Some(160), Backward), // PIC
-    (1.98022e-7, -0.00017, 1.93971e-1, 6.01412e0, Cx, Some(160), Backward), // STC
+    (6.19022e-6, -0.00101, 7.54845e-1, 4.07700e0, Cy, Some(150), Forward), // PIC
+    (1.11847e-5, -0.00036, 1.26819e-1, 1.73705e0, Cy, Some(150), Forward), // STC
+    (3.11490e-6, 0.00009, 7.55114e-1, 4.07744e0, Cx, Some(105), Forward), // PIC
+    (3.88762e-6, -0.00576, 1.24976e-1, 1.72704e0, Cx, Some(105), Forward), // STC
+    (4.13012e-6, 0.00022, 7.61736e-1, 4.05852e0, Cy, Some(100), Forward), // PIC
+    (4.58561e-6, -0.00628, 1.17702e-1, 1.67842e0, Cy, Some(100), Forward), // STC
+    (6.78681e-7, 0.00012, 3.74165e-1, 2.34447e0, Cy, Some(120), Forward), // PIC
+    (5.10048e-7, 0.00014, 8.97615e-3, 5.04973e-1, Cy, Some(120), Forward), // STC
+    (1.62077e-6, 0.00093, 3.74290e-1, 2.34469e0, Cx, Some(60), Forward), // PIC
+    (4.86206e-7, 0.00012, 8.93372e-3, 5.03809e-1, Cx, Some(60), Forward), // STC
+    (1.13326e-6, -0.00042, 1.16913e0, 8.45237e0, Cx, Some(170), Forward), // PIC
+    (2.18563e-7, 0.00012, 4.47685e-1, 8.45237e0, Cx, Some(170), Forward), // STC
+    (1.13242e-6, 0.00042, 8.94693e-1, 6.84040e0, Cy, Some(100), Forward), // PIC
+    (1.97975e-7, 0.00014, 2.70654e-1, 6.84040e0, Cy, Some(100), Forward), // STC
     (8.07027e-6, -0.00002, 1.16830e0, 6.01412e0, Cy, Some(70), Backward), // PIC
 ];
 

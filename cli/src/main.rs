@@ -1,12 +1,13 @@
-//! `posereg plan|simulate|parameters [name=value ...] [--csv FILE]`: the core's planner
-//! and native closed loop, taking the parameter names of PoseRegulator.fmu and
-//! Unicycle.fmu; the names, rules and messages are the core's parameter descriptors.
+//! `posereg plan|simulate|parameters [name=value ...] [--csv FILE]`, `posereg cases
+//! PAIRS`: the core's planner and native closed loop, and the accuracy suite's runs,
+//! taking the parameter names of PoseRegulator.fmu and Unicycle.fmu; the names, rules
+//! and messages are the core's parameter descriptors.
 
 use posereg::codes::Enumeration;
-use posereg::parameters::{Kind, Param, Parameter, PLANT, REGULATOR, RUN, START_POSE};
+use posereg::parameters::{Access, Kind, Param, Parameter, PLANT, REGULATOR, RUN, START_POSE};
 use posereg::planner::{Candidate, Verdict};
 use posereg::sim::Outcome;
-use posereg::{plan, simulate, Plan, Push, Scenario, Vec2};
+use posereg::{plan, simulate, suite, Plan, Push, Scenario, Vec2};
 use serde_json::{json, Value};
 use std::process::ExitCode;
 
@@ -47,6 +48,7 @@ fn usage() -> String {
     };
     format!(
         "usage: posereg (plan | simulate | parameters) [name=value ...] [--csv FILE]
+       posereg cases PAIRS
 
 PoseRegulator parameters: {}
 Unicycle parameters: {}
@@ -54,7 +56,8 @@ Run: {} push=start:duration:vx:vy (repeatable)
 A name both FMUs have (v_max, omega_max) sets both; regulator.NAME or plant.NAME sets one.
 Angles in rad; enumerations by code. `plan` prints the candidates and the choice as JSON;
 `simulate` prints a JSON summary and, with --csv, writes the sampled trajectory;
-`parameters` prints every parameter with its unit, rule and default as JSON.",
+`parameters` prints every parameter with its unit, rule and default as JSON;
+`cases` prints the runs of the accuracy suite's first PAIRS pairs with their parameters.",
         list("regulator"),
         list("plant"),
         list("run")
@@ -116,7 +119,8 @@ fn chosen_json(plan: &Plan) -> Value {
     json!({"index": plan.selected, "family": chosen.spec.family.label(), "family_code": chosen.spec.family.code(),
            "phi": chosen.start_angle(), "frame": chosen.spec.frame, "direction": chosen.spec.pass,
            "path_length": chosen.length, "slope_error": chosen.slope_error, "mismatch": chosen.mismatch,
-           "peak_curvature": chosen.peak_curvature, "cost": chosen.cost, "goal_of_shaped_point": plan.reference.goal})
+           "peak_curvature": chosen.bends.map(|b| b.peak_curvature),
+           "late_turn": chosen.bends.map(|b| b.late_turn), "cost": chosen.cost, "goal_of_shaped_point": plan.reference.goal})
 }
 
 fn plan_json(plan: &Plan) -> Value {
@@ -140,11 +144,42 @@ fn plan_json(plan: &Plan) -> Value {
             };
             json!({"family": spec.family.label(), "phi": spec.phi, "frame": spec.frame, "pass": spec.pass,
                    "verdict": verdict, "length": assessed.map(|a| a.length), "slope_error": slope_error,
-                   "mismatch": assessed.and_then(|a| a.mismatch), "peak_curvature": assessed.and_then(|a| a.peak_curvature),
+                   "mismatch": assessed.and_then(|a| a.mismatch), "peak_curvature": assessed.and_then(|a| a.bends).map(|b| b.peak_curvature),
+                   "late_turn": assessed.and_then(|a| a.bends).map(|b| b.late_turn),
                    "cost": assessed.map(|a| a.cost)})
         })
         .collect();
     json!({"chosen": chosen_json(plan), "candidates": candidates})
+}
+
+/// The value `p` reads in `s`: a number, or an enumeration's code.
+fn value<S>(p: &Param<S>, s: &S) -> Value {
+    match p.access {
+        Access::Real { get, .. } => json!(get(s)),
+        Access::Choice { get, .. } => json!(get(s)),
+    }
+}
+
+/// Name -> value of every parameter of `table` in `s`.
+fn values<S>(table: &[Param<S>], s: &S) -> serde_json::Map<String, Value> {
+    table.iter().map(|p| (p.parameter.name().to_string(), value(p, s))).collect()
+}
+
+/// The first `pairs` pairs' runs of the accuracy suite (`posereg::suite`), each as the
+/// FMUs' parameters, so other masters run exactly the suite's scenarios.
+fn cases_json(pairs: &str) -> Result<Value, String> {
+    let pairs: usize = pairs.parse().map_err(|_| format!("cases: '{pairs}' is not a number of pairs"))?;
+    let cases = suite::cases(pairs)
+        .iter()
+        .map(|c| {
+            let s = c.scenario();
+            let mut plant = values(START_POSE, &s.start);
+            plant.extend(values(PLANT, &s.plant));
+            json!({"run": c.run, "pair": c.pair.index, "draw": c.pair.draw.label(), "targeted": c.targeted(),
+                   "regulator": values(REGULATOR, &s.config), "plant": plant, "run_parameters": values(RUN, &s)})
+        })
+        .collect();
+    Ok(Value::Array(cases))
 }
 
 /// Every parameter of the FMUs and the run, as the descriptors define them, with the
@@ -172,15 +207,7 @@ fn parameters_json() -> Value {
         v
     };
     fn table<S>(scope: &str, t: &[Param<S>], s: &S, entry: &dyn Fn(&str, Parameter, Value) -> Value) -> Vec<Value> {
-        t.iter()
-            .map(|p| {
-                let default = match p.access {
-                    posereg::parameters::Access::Real { get, .. } => json!(get(s)),
-                    posereg::parameters::Access::Choice { get, .. } => json!(get(s)),
-                };
-                entry(scope, p.parameter, default)
-            })
-            .collect()
+        t.iter().map(|p| entry(scope, p.parameter, value(p, s))).collect()
     }
     let mut all = table("regulator", REGULATOR, &defaults.config, &entry);
     all.extend(table("plant", START_POSE, &defaults.start, &entry));
@@ -213,6 +240,11 @@ fn write_csv(path: &str, outcome: &Outcome) -> Result<(), String> {
 }
 
 fn execute(args: &[String]) -> Result<Value, String> {
+    if let [command, pairs] = args {
+        if command == "cases" {
+            return cases_json(pairs);
+        }
+    }
     let (command, scenario, csv) = parse(args)?;
     match command.as_str() {
         "plan" => {

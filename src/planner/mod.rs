@@ -12,7 +12,7 @@ use crate::parameters::{validate, MEASURED_POSE};
 use crate::reference::{Reference, Shape, TimeLaw};
 use crate::regulator::Config;
 use crate::virtual_point::VirtualPoint;
-use path::{Curve, Family, Singularity};
+use path::{Bends, Curve, Family, Singularity};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -127,9 +127,8 @@ pub struct Assessed {
     /// Angle between the robot's direction of travel s u(theta0) and the path's at the
     /// start (rad); measured by the heading-exact planner only.
     pub mismatch: Option<f64>,
-    /// The largest |curvature| along the path (1/m); measured by the heading-exact
-    /// planner only.
-    pub peak_curvature: Option<f64>,
+    /// How the path bends; measured by the heading-exact planner only.
+    pub bends: Option<Bends>,
     /// What the selection minimises: E for the paper's planner, the heading-exact cost
     /// otherwise.
     pub cost: f64,
@@ -191,12 +190,33 @@ const NOMINAL_STEPS: usize = 200;
 const FRAMES: usize = 6;
 /// The frames' turn step (rad).
 const FRAME_STEP: f64 = PI / 12.0;
-/// l |kappa| above which a heading-exact candidate counts as a near-cusp.
-pub const NEAR_CUSP: f64 = 2.0;
-/// Weights of the heading-exact cost: mismatch (rad) + CURVATURE_WEIGHT l max|kappa| +
-/// LENGTH_WEIGHT (L / D - 1).
-pub const CURVATURE_WEIGHT: f64 = 0.5;
+/// l |kappa| above which a heading-exact candidate counts as a near-cusp (METHOD.md
+/// 11.2: those are in the hundreds; up to some tens the exact solution is still
+/// followed, and at starts 0.3 m away only such tight paths leave along the heading).
+pub const NEAR_CUSP: f64 = 30.0;
+/// Weights of the heading-exact cost, angles in rad:
+/// MISMATCH_WEIGHT mismatch (the start transient)
+/// + RESIDUAL_WEIGHT `residual_heading` (what the mismatch leaves at the goal)
+/// + CURVATURE_WEIGHT l max|kappa|
+/// + LATE_TURN_WEIGHT late turn (a bend in the last quarter rotates the velocity
+///   disturbances in the tracker's frame when little path is left to recover: the
+///   worst runs of the accuracy suite were such, STC under d1)
+/// + LENGTH_WEIGHT (L / D - 1).
+///
+/// Chosen on the accuracy suite's 2000 pairs (`cargo xtask accuracy`) and checked on the
+/// 2000 after them.
+pub const MISMATCH_WEIGHT: f64 = 0.3;
+pub const RESIDUAL_WEIGHT: f64 = 50.0;
+pub const CURVATURE_WEIGHT: f64 = 0.2;
+pub const LATE_TURN_WEIGHT: f64 = 0.3;
 pub const LENGTH_WEIGHT: f64 = 0.2;
+
+/// The heading offset left at the goal from a start mismatch d0 (rad) over a path of
+/// length L: the exact solution attracts with tan(d/2) decaying like exp(-s / l) per
+/// metre s of axle path (METHOD.md 11.2), so d_end = 2 atan(tan(d0 / 2) exp(-L / l)).
+pub fn residual_heading(mismatch: f64, length: f64, l: f64) -> f64 {
+    2.0 * ((mismatch / 2.0).tan() * (-length / l).exp()).atan()
+}
 
 /// The cubics' start-angle grid: 0, delta, 2 delta, ... up to pi.
 fn phi_grid(step: f64) -> impl Iterator<Item = f64> {
@@ -267,11 +287,17 @@ impl Task<'_> {
         let slope_error = line_angle(curve.derivative(1.0 - options.lookahead), u(theta_f));
         let exact = options.kind == PlannerKind::HeadingExact;
         let mismatch = exact.then(|| wrap(heading_along(curve.derivative(0.0), spec.pass) - self.start.theta).abs());
-        let peak_curvature = exact.then(|| curve.peak_curvature());
-        let bent = config.l * peak_curvature.unwrap_or(0.0);
+        let bends = exact.then(|| curve.bends());
+        let bent = config.l * bends.map_or(0.0, |b| b.peak_curvature);
         let cost = match mismatch {
             None => slope_error,
-            Some(mismatch) => mismatch + CURVATURE_WEIGHT * bent + LENGTH_WEIGHT * (length / rel.norm() - 1.0),
+            Some(mismatch) => {
+                MISMATCH_WEIGHT * mismatch
+                    + RESIDUAL_WEIGHT * residual_heading(mismatch, length, config.l)
+                    + CURVATURE_WEIGHT * bent
+                    + LATE_TURN_WEIGHT * bends.map_or(0.0, |b| b.late_turn)
+                    + LENGTH_WEIGHT * (length / rel.norm() - 1.0)
+            }
         };
         let forced = match options.direction_mode {
             DirectionMode::Auto => None,
@@ -287,7 +313,7 @@ impl Task<'_> {
         } else {
             self.limits(curve, spec.pass)
         };
-        Candidate::Assessed(Assessed { spec, curve, length, slope_error, mismatch, peak_curvature, cost, verdict })
+        Candidate::Assessed(Assessed { spec, curve, length, slope_error, mismatch, bends, cost, verdict })
     }
 
     /// Admissible, or over the limits with the shortest tau that fits (the peaks scale

@@ -97,6 +97,18 @@ fn slope(axis: Axis, a: f64) -> Option<f64> {
     (f.abs() >= SINGULAR).then(|| d / f)
 }
 
+/// Where the late part of a path begins (sigma).
+pub const LATE: f64 = 0.75;
+
+/// How a path bends (`Curve::bends`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Bends {
+    /// The largest |curvature| (1/m).
+    pub peak_curvature: f64,
+    /// The tangent's total turning over sigma in [LATE, 1] (rad).
+    pub late_turn: f64,
+}
+
 impl Curve {
     /// The candidate of `family` from `start` (relative to the goal, world axes) to the
     /// goal with heading `theta_f`, built in the frame turned by `alpha`; `phi` is the
@@ -186,16 +198,25 @@ impl Curve {
         self.f0.abs() * (1.0 + slope * slope).sqrt()
     }
 
-    /// The largest |curvature| (1/m) over 129 evenly spaced points: the graph's
-    /// |D''| / (1 + D'^2)^(3/2), which turning the frame keeps.
-    pub fn peak_curvature(&self) -> f64 {
-        (0..=128)
-            .map(|k| {
-                let (d1, d2) = self.slopes(k as f64 / 128.0);
-                let q = 1.0 + d1 * d1;
-                d2.abs() / (q * q.sqrt())
-            })
-            .fold(0.0, f64::max)
+    /// Over 129 evenly spaced points: the largest |curvature| (1/m), from the graph's
+    /// |D''| / (1 + D'^2)^(3/2), which turning the frame keeps; and the total turning of
+    /// the tangent (rad) over sigma in [LATE, 1], from the graph's tangent angle atan D'.
+    pub fn bends(&self) -> Bends {
+        let mut peak: f64 = 0.0;
+        let mut late_turn = 0.0;
+        let mut previous = None;
+        for k in 0..=128 {
+            let sigma = k as f64 / 128.0;
+            let (d1, d2) = self.slopes(sigma);
+            let q = 1.0 + d1 * d1;
+            peak = peak.max(d2.abs() / (q * q.sqrt()));
+            if sigma >= LATE {
+                let angle = d1.atan();
+                late_turn += previous.map_or(0.0, |p: f64| (angle - p).abs());
+                previous = Some(angle);
+            }
+        }
+        Bends { peak_curvature: peak, late_turn }
     }
 
     /// Angle of the tangent line at the start (world axes), in [0, pi).

@@ -175,3 +175,15 @@ def native(run: Run):
     """`posereg simulate` on the same scenario: its JSON output."""
     out = subprocess.run([str(POSEREG), "simulate", *run.cli_args()], capture_output=True, text=True, check=True)
     return json.loads(out.stdout)
+
+
+def check_against_native(run: Run, result):
+    """The FMUs' final pose equals `posereg simulate`'s to 1e-9; its JSON."""
+    ref = native(run)
+    x, y, theta = result["final_pose"]
+    pose = ref["final_pose"]
+    print(f"  FMUs vs posereg simulate: |dx| {abs(x - pose['x']):.1e}, |dy| {abs(y - pose['y']):.1e}, "
+          f"|dtheta| {abs(theta - pose['theta']):.1e}")
+    assert abs(x - pose["x"]) < 1e-9 and abs(y - pose["y"]) < 1e-9, (result["final_pose"], pose)
+    assert abs(theta - pose["theta"]) < 1e-9
+    return ref

@@ -36,6 +36,7 @@ def main(regulator_fmu, plant_fmu, theta_goal, controller):
     assert execution.real_initial_value(reg, r["theta_goal"], theta_goal)
     assert execution.integer_initial_value(reg, r["controller"], controller)
     assert execution.integer_initial_value(reg, r["target"], 0)
+    assert execution.integer_initial_value(reg, r["planner"], 0)  # the paper's scenario
     # the regulator plans from its pose inputs when initialization ends: give it the start
     for name, value in (("x", 3.0), ("y", 2.0), ("theta", math.pi)):
         assert execution.real_initial_value(reg, r[name], value)

@@ -1,24 +1,14 @@
-"""The core issue's scenarios through the two FMUs with an explicit fmpy master, with
-the same tolerances, and each matched against `posereg simulate` to 1e-9."""
+"""The paper's scenarios (the paper's planner, planner = 0) through the two FMUs with an
+explicit fmpy master, with the same tolerances, and each matched against `posereg
+simulate` to 1e-9."""
 
 import math
 
 import pytest
 
-from cosim import PAPER_START, Push, Run, closed_loop, native, summary
+from cosim import PAPER_START, Push, Run, check_against_native, closed_loop, summary
 
 DEG = math.pi / 180
-
-
-def check_against_native(run, result):
-    ref = native(run)
-    x, y, theta = result["final_pose"]
-    pose = ref["final_pose"]
-    print(f"  FMUs vs posereg simulate: |dx| {abs(x - pose['x']):.1e}, |dy| {abs(y - pose['y']):.1e}, "
-          f"|dtheta| {abs(theta - pose['theta']):.1e}")
-    assert abs(x - pose["x"]) < 1e-9 and abs(y - pose["y"]) < 1e-9, (result["final_pose"], pose)
-    assert abs(theta - pose["theta"]) < 1e-9
-    return ref
 
 
 def report(label, s):
@@ -29,7 +19,8 @@ def report(label, s):
 @pytest.mark.parametrize("controller", [1, 2])
 @pytest.mark.parametrize("goal_deg", [0, 150, 220, 315])
 def test_same_start_four_goals(controller, goal_deg):
-    run = Run(regulator={"controller": controller, "theta_goal": goal_deg * DEG, "target": 0}, plant=PAPER_START)
+    run = Run(regulator={"planner": 0, "controller": controller, "theta_goal": goal_deg * DEG, "target": 0},
+              plant=PAPER_START)
     s = summary(closed_loop(run))
     report(f"controller {controller} goal {goal_deg}", s)
     assert s["position"] < 0.01
@@ -44,7 +35,8 @@ def test_same_start_four_goals(controller, goal_deg):
 @pytest.mark.parametrize("start", [(-2, -2, 0), (2.5, -1.5, 90), (3, 1, 180), (-3, 1, -90)])
 def test_one_goal_four_starts_at_1ms(controller, start):
     gains = {"kp": 3.0, "ki": 3.0} if controller == 1 else {"k1": 1.2, "k2": 0.06}
-    run = Run(regulator={"controller": controller, "theta_goal": 90 * DEG, "tau": 15.0, "target": 0, **gains},
+    run = Run(regulator={"planner": 0, "controller": controller, "theta_goal": 90 * DEG, "tau": 15.0, "target": 0,
+                         **gains},
               plant={"x0": start[0], "y0": start[1], "theta0": start[2] * DEG, "d1": 0.1, "d2": -0.1},
               step=0.001, stop=17.0)
     s = summary(closed_loop(run))
@@ -56,7 +48,7 @@ def test_one_goal_four_starts_at_1ms(controller, start):
 
 @pytest.mark.parametrize("controller,gains", [(1, {}), (2, {"k1": 0.57, "k2": 0.05})])
 def test_real_robot_push(controller, gains):
-    run = Run(regulator={"controller": controller, "theta_goal": 315 * DEG, **gains},
+    run = Run(regulator={"planner": 0, "controller": controller, "theta_goal": 315 * DEG, **gains},
               plant={**PAPER_START, "d1": 0.2, "d2": -0.2}, pushes=[Push(10.0, 1.0, 0.0, 0.3)])
     s = summary(closed_loop(run))
     report(f"real robot, controller {controller}", s)
@@ -69,7 +61,8 @@ def test_real_robot_push(controller, gains):
 @pytest.mark.parametrize("goal_deg", [0, 150, 220, 315])
 def test_stc_time_varying_disturbances(goal_deg):
     wave = {"d1_amp": 0.05, "d1_freq": 0.05, "d2_amp": 0.05, "d2_freq": 0.05}
-    run = Run(regulator={"controller": 2, "theta_goal": goal_deg * DEG, "target": 0}, plant={**PAPER_START, **wave})
+    run = Run(regulator={"planner": 0, "controller": 2, "theta_goal": goal_deg * DEG, "target": 0},
+              plant={**PAPER_START, **wave})
     loop = closed_loop(run)
     s = summary(loop)
     report(f"STC time-varying, goal {goal_deg}", s)
@@ -80,6 +73,8 @@ def test_stc_time_varying_disturbances(goal_deg):
 
 
 def test_default_scenario_puts_the_axle_on_the_goal():
-    s = summary(closed_loop(Run()))
-    report("defaults", s)
-    assert s["axle"] < 0.01 and abs(s["heading_deg"]) < 5
+    run = Run()
+    s = summary(closed_loop(run))
+    report("defaults (heading-exact planner)", s)
+    assert s["axle"] < 0.005 and abs(s["heading_deg"]) < 0.5
+    check_against_native(run, s)

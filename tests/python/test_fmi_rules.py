@@ -80,8 +80,8 @@ def test_planning_failures_are_errors_not_nan(capsys):
     reg = Slave(REGULATOR, "reg")
     reg.fmu.setupExperiment(startTime=0.0)
     reg.fmu.enterInitializationMode()
-    reg.set(x=0.0, y=2.0, theta=0.0)  # beside the goal (0, 0, 0)
-    fails(reg.fmu.exitInitializationMode, capsys, "beside the goal")
+    reg.set(x=0.0, y=0.0, theta=1.0)  # on the goal (0, 0, 0)
+    fails(reg.fmu.exitInitializationMode, capsys, "the start is already on the goal")
     reg.fmu.freeInstance()
     reg = Slave(REGULATOR, "reg")
     reg.set(v_max=0.1)
@@ -243,7 +243,9 @@ def test_a_state_of_the_other_fmu_is_refused_without_being_read(capsys):
 
 
 def test_a_pose_far_off_the_plan_gets_a_warning_and_a_clipped_correction(capsys):
-    clean, glitched = initialized(), initialized()
+    # the paper's planner: its path starts at the controlled point, so the clean run's
+    # integral increments stay small and the comparison below is sharp
+    clean, glitched = initialized(planner=0), initialized(planner=0)
     steps(clean, 0.0, 100)
     steps(glitched, 0.0, 100)
     capsys.readouterr()

@@ -1,11 +1,16 @@
 //! Project commands:
 //! - `cargo xtask fmu`: release libraries packed into target/fmu/PoseRegulator.fmu and Unicycle.fmu;
 //! - `cargo xtask demo`: the FMUs, the Python venv, then the default closed loop through the packed FMUs;
-//! - `cargo xtask test`: every Rust test, the FMUs, the venv, every Python test;
+//! - `cargo xtask test`: every Rust test, the FMUs, the venv, every Python test, the accuracy suite
+//!   (`--check`) and, where valgrind is installed, the memory check;
 //! - `cargo xtask results`: the README's parameter and results tables, regenerated from the code;
+//! - `cargo xtask accuracy [--pairs N] [--check]`: the seeded 2000-pair accuracy suite of both
+//!   planners on every core (table, target/accuracy/runs.csv and accuracy.png, README table);
 //! - `cargo xtask fuzz [CALLS]`: the FMUs, then the seeded fuzzer with CALLS calls (default 1 000 000);
 //! - `cargo xtask valgrind`: the FMUs, then a C master's closed loop and 1000 instantiate/free
 //!   cycles under valgrind memcheck (0 errors, 0 bytes definitely lost).
+
+mod accuracy;
 
 use std::fs;
 use std::io::Write;
@@ -137,6 +142,7 @@ fn test() -> Result {
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/python"])
         .env("POSEREG_TARGET_DIR", target_dir())
         .current_dir(root()))?;
+    accuracy::accuracy(&["--check".to_string()])?; // the full suite: its targets and the README's table
     if Command::new("valgrind").arg("--version").output().is_ok_and(|o| o.status.success()) {
         valgrind(&fmus)?;
     } else {
@@ -223,7 +229,10 @@ fn main() -> ExitCode {
         Some("results") => results(),
         Some("fuzz") => fuzz(args.get(1).map_or("1000000", String::as_str)),
         Some("valgrind") => fmu().and_then(|fmus| valgrind(&fmus)),
-        _ => Err("usage: cargo xtask (fmu | demo | test | results | fuzz [CALLS] | valgrind)".to_string()),
+        Some("accuracy") => accuracy::accuracy(&args[1..]),
+        _ => Err("usage: cargo xtask (fmu | demo | test | results | accuracy [--pairs N] [--check] | fuzz [CALLS] \
+                  | valgrind)"
+            .to_string()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

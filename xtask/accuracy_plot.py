@@ -1,0 +1,38 @@
+"""Cumulative distributions of the accuracy suite's final heading and axle errors, per
+planner, log axes. Usage: python accuracy_plot.py runs.csv accuracy.png"""
+
+import csv
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+PLANNERS = {"1": "heading-exact planner", "0": "paper's planner"}
+
+
+def main(csv_path, png_path):
+    with open(csv_path, newline="") as f:
+        rows = [r for r in csv.DictReader(f) if not r["error"]]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ax, column, scale, unit, target in ((axes[0], "heading_error_deg", 1.0, "deg", 0.5),
+                                           (axes[1], "axle_error_m", 1e3, "mm", 5.0)):
+        for code, label in PLANNERS.items():
+            values = np.sort([max(float(r[column]) * scale, 1e-7) for r in rows if r["planner"] == code])
+            if len(values):
+                ax.step(values, np.arange(1, len(values) + 1) / len(values), where="post", label=label)
+        ax.axvline(target, color="grey", linestyle="--", linewidth=0.8, label=f"target {target} {unit}")
+        ax.set_xscale("log")
+        ax.set_xlabel(f"final {'heading' if unit == 'deg' else 'axle centre'} error ({unit})")
+        ax.set_ylabel("fraction of runs")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(loc="lower right")
+    fig.suptitle(f"Accuracy suite: {len(rows)} runs")
+    fig.tight_layout()
+    fig.savefig(png_path, dpi=110)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])
