@@ -45,15 +45,26 @@ fn closed_loop(c: &mut Criterion) {
 
 fn worst_cases(c: &mut Criterion) {
     let mut config = Config { goal: Pose::new(0.0, 0.0, 150f64.to_radians()), ..Config::default() };
-    config.planner.phi_step = 1f64.to_radians();
+    config.planner.phi_step = 2f64.to_radians();
     config.planner.v_max = 100.0;
-    c.bench_function("worst plan: heading-exact, phi_step 1 deg (6 frames, 2196 candidates), limits checked", |b| {
+    c.bench_function("worst plan: heading-exact, phi_step 2 deg (6 frames, 1116 candidates), limits checked", |b| {
         b.iter(|| plan(black_box(paper::START), black_box(&config), 0.0).unwrap())
     });
     config.planner.kind = PlannerKind::Paper;
-    c.bench_function("worst plan: paper, phi_step 1 deg (728 candidates), limits checked", |b| {
+    c.bench_function("worst plan: paper, phi_step 2 deg (368 candidates), limits checked", |b| {
         b.iter(|| plan(black_box(paper::START), black_box(&config), 0.0).unwrap())
     });
+    // a lateral start: the paper's frame is all singular, so all six frames are built,
+    // and with a tau too short for v_max every candidate's limits are checked
+    let lateral = Pose::new(0.0, 2.0, 0.0);
+    config.goal = Pose::default();
+    config.planner.v_max = 1e-3;
+    for kind in [PlannerKind::Paper, PlannerKind::HeadingExact] {
+        config.planner.kind = kind;
+        c.bench_function(&format!("worst plan: {kind:?}, lateral start, phi_step 2 deg, tau too short"), |b| {
+            b.iter(|| plan(black_box(lateral), black_box(&config), 0.0).unwrap_err())
+        });
+    }
     let wave = Disturbance { offset: 0.1, amplitude: 0.05, frequency: 100.0 };
     let plant = Unicycle { d1: wave, d2: wave, ..Default::default() };
     let w = Command { v: 0.5, omega: 0.2 };

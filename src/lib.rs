@@ -18,6 +18,7 @@ pub mod geometry;
 pub mod ode;
 pub mod paper;
 pub mod parameters;
+pub mod peak;
 pub mod planner;
 pub mod plant;
 pub mod readme;

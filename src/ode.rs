@@ -2,8 +2,18 @@
 
 /// y(t + h) for y' = f(t, y), by one RK4 step.
 pub fn rk4<const N: usize>(f: impl Fn(f64, [f64; N]) -> [f64; N], t: f64, y: [f64; N], h: f64) -> [f64; N] {
+    rk4_from(&f, t, y, f(t, y), h)
+}
+
+/// The same step when the caller already has the slope k1 = f(t, y).
+pub fn rk4_from<const N: usize>(
+    f: impl Fn(f64, [f64; N]) -> [f64; N],
+    t: f64,
+    y: [f64; N],
+    k1: [f64; N],
+    h: f64,
+) -> [f64; N] {
     let along = |k: [f64; N], c: f64| std::array::from_fn(|i| y[i] + c * k[i]);
-    let k1 = f(t, y);
     let k2 = f(t + h / 2.0, along(k1, h / 2.0));
     let k3 = f(t + h / 2.0, along(k2, h / 2.0));
     let k4 = f(t + h, along(k3, h));

@@ -40,8 +40,8 @@ impl Rule {
     pub const OFFSET: Rule = Rule::closed(1e-4, 1e2);
     /// tau (s).
     pub const ARRIVAL: Rule = Rule::closed(1e-3, 1e7);
-    /// The cubics' start-angle step: at most 2 x 183 candidates a frame and pass.
-    pub const PHI_STEP: Rule = Rule::closed(DEG, 90.0 * DEG);
+    /// The cubics' start-angle step: at most 2 + 2 x 92 candidates a frame and pass.
+    pub const PHI_STEP: Rule = Rule::closed(2.0 * DEG, 90.0 * DEG);
     pub const FRACTION: Rule = Rule { min: 0.0, max: 1.0, min_open: true, max_open: true };
     pub const LENGTH_FACTOR: Rule = Rule::closed(1.0, 1e3);
     /// A speed limit; 0 means none.
@@ -388,7 +388,7 @@ mod tests {
             "Fraction of the path left where the slope error is taken, (0, 1)"
         );
         assert_eq!(Parameter::Lookahead.rule().unwrap().bounds(), (Some(0.0), Some(1.0)));
-        assert_eq!(Parameter::PhiStep.admitted(), "a number in [1, 90] deg");
+        assert_eq!(Parameter::PhiStep.admitted(), "a number in [2, 90] deg");
         assert_eq!(Parameter::L.admitted(), "a number in [1e-4, 100] m");
         assert_eq!(Parameter::XGoal.admitted(), "a number in [-1e6, 1e6] m");
     }

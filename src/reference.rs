@@ -4,7 +4,8 @@
 //! (METHOD.md section 11).
 
 use crate::geometry::{n, Vec2};
-use crate::ode::rk4;
+use crate::ode::rk4_from;
+use crate::peak::peak;
 use crate::planner::path::Curve;
 use crate::plant::Command;
 use crate::virtual_point::VirtualPoint;
@@ -86,18 +87,27 @@ impl Reference {
     }
 
     /// The peak |v| and |omega| of the nominal motion: for the axle shape the exact
-    /// solution (v = |P'| sigma', omega = kappa v), for the controlled point the zero
-    /// dynamics from heading `theta0`. Both scale with 1 / tau.
+    /// solution (v = |P'| sigma', omega = kappa v: steps / 4 samples refined around their
+    /// local maxima), for the controlled point the zero dynamics from heading `theta0` (RK4,
+    /// `steps` steps). Both scale with 1 / tau.
     pub fn peaks(&self, vp: &VirtualPoint, theta0: f64, steps: usize) -> (f64, f64) {
         let (mut v_peak, mut omega_peak) = (0.0f64, 0.0f64);
         match self.shape {
             Shape::Axle { .. } => {
-                for k in 0..=steps {
-                    let (sigma, rate) = self.law.eval(k as f64 / steps as f64);
-                    let v = self.curve.derivative(sigma).norm() * rate / self.tau;
-                    v_peak = v_peak.max(v);
-                    omega_peak = omega_peak.max((self.curve.curvature(sigma) * v).abs());
-                }
+                // closed forms of the time fraction r, sampled and refined (`peak`)
+                let v = |r: f64| {
+                    let (sigma, rate) = self.law.eval(r);
+                    (sigma, self.curve.derivative(sigma).norm() * rate / self.tau)
+                };
+                let samples = (steps / 4).max(8);
+                v_peak = peak(|r| v(r).1, samples);
+                omega_peak = peak(
+                    |r| {
+                        let (sigma, v) = v(r);
+                        (self.curve.curvature(sigma) * v).abs()
+                    },
+                    samples,
+                );
             }
             Shape::ControlledPoint => {
                 self.nominal(vp, theta0, steps, |_, _, w| {
@@ -125,8 +135,9 @@ impl Reference {
         let mut theta = theta0;
         for k in 0..steps {
             let t = self.t0 + k as f64 * h;
-            visit(t, theta, command(t, theta));
-            theta = rk4(|t, [theta]| [command(t, theta).omega], t, [theta], h)[0];
+            let w = command(t, theta);
+            visit(t, theta, w);
+            theta = rk4_from(|t, [theta]| [command(t, theta).omega], t, [theta], [w.omega], h)[0];
         }
         let end = self.t0 + self.tau;
         visit(end, theta, command(end, theta));

@@ -40,19 +40,19 @@ fn extreme_values_are_refused_by_the_rules() {
     }
     let e =
         REGULATOR.iter().find(|p| p.parameter == Parameter::PhiStep).unwrap().set_real(&mut Config::default(), 1e-6);
-    assert_eq!(e.unwrap_err().to_string(), "invalid parameter phi_step = 0.000001: it must be a number in [1, 90] deg");
+    assert_eq!(e.unwrap_err().to_string(), "invalid parameter phi_step = 0.000001: it must be a number in [2, 90] deg");
 }
 
 #[test]
 fn the_finest_grid_plans_a_bounded_number_of_candidates() {
-    // two parabolas and two cubics at each of 181 start angles, per pass and frame;
+    // two parabolas and two cubics at each of 91 start angles, per pass and frame;
     // the paper's planner: one frame, two passes (its lateral-offset fallback adds
     // frames only when that one has nothing admissible); heading-exact: six frames,
     // one pass, and one more cubic pair along the robot's heading where the grid
     // misses it
-    for (kind, count) in [(PlannerKind::Paper, 2 * (2 + 2 * 181)), (PlannerKind::HeadingExact, 6 * (2 + 2 * 182))] {
+    for (kind, count) in [(PlannerKind::Paper, 2 * (2 + 2 * 91)), (PlannerKind::HeadingExact, 6 * (2 + 2 * 92))] {
         let config = Config {
-            planner: posereg::Options { kind, phi_step: 1f64.to_radians(), ..Default::default() },
+            planner: posereg::Options { kind, phi_step: 2f64.to_radians(), ..Default::default() },
             ..Config::default()
         };
         let start = Pose { theta: paper::START.theta + 0.3, ..paper::START };

@@ -182,8 +182,9 @@ pub struct Plan {
 const ON_GOAL: f64 = 1e-6;
 /// Costs closer than this tie; ties go to the shorter path.
 const TIE: f64 = 1e-9;
-/// Steps of the nominal motion that checks the limits.
-const NOMINAL_STEPS: usize = 200;
+/// Steps of the nominal motion that checks the limits: the peaks are within 1 % of a
+/// 4000-step run's (tests/limits.rs).
+pub const NOMINAL_STEPS: usize = 200;
 /// The frames: the paper's and the world axes turned by 15, 30, ..., 75 deg. Turning
 /// by 90 deg more only swaps the families (Q_x with Q_y, C_x with C_y): the frames
 /// 90, ..., 165 deg of METHOD.md 11.1 would repeat these curves.

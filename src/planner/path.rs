@@ -4,6 +4,7 @@
 //! the world's turned by alpha (METHOD.md 11.1; alpha = 0 is the paper's frame).
 
 use crate::geometry::{u, Vec2};
+use crate::peak::peak;
 use serde::{Deserialize, Serialize};
 
 /// Which coordinate runs free.
@@ -198,25 +199,24 @@ impl Curve {
         self.f0.abs() * (1.0 + slope * slope).sqrt()
     }
 
-    /// Over 129 evenly spaced points: the largest |curvature| (1/m), from the graph's
-    /// |D''| / (1 + D'^2)^(3/2), which turning the frame keeps; and the total turning of
-    /// the tangent (rad) over sigma in [LATE, 1], from the graph's tangent angle atan D'.
+    /// The largest |curvature| (1/m), from the graph's |D''| / (1 + D'^2)^(3/2), which
+    /// turning the frame keeps (33 points, refined around their local maxima: a
+    /// near-cusp's peak is narrow); and the tangent's total turning (rad) over sigma in [LATE, 1], from
+    /// the graph's tangent angle atan D' at 33 points.
     pub fn bends(&self) -> Bends {
-        let mut peak: f64 = 0.0;
-        let mut late_turn = 0.0;
-        let mut previous = None;
-        for k in 0..=128 {
-            let sigma = k as f64 / 128.0;
+        let curvature = |sigma: f64| {
             let (d1, d2) = self.slopes(sigma);
             let q = 1.0 + d1 * d1;
-            peak = peak.max(d2.abs() / (q * q.sqrt()));
-            if sigma >= LATE {
-                let angle = d1.atan();
-                late_turn += previous.map_or(0.0, |p: f64| (angle - p).abs());
-                previous = Some(angle);
-            }
+            d2.abs() / (q * q.sqrt())
+        };
+        let mut late_turn = 0.0;
+        let mut previous: Option<f64> = None;
+        for k in 0..=32 {
+            let angle = self.slopes(LATE + (1.0 - LATE) * k as f64 / 32.0).0.atan();
+            late_turn += previous.map_or(0.0, |p| (angle - p).abs());
+            previous = Some(angle);
         }
-        Bends { peak_curvature: peak, late_turn }
+        Bends { peak_curvature: peak(curvature, 32), late_turn }
     }
 
     /// Angle of the tangent line at the start (world axes), in [0, pi).

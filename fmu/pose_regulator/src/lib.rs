@@ -1,15 +1,17 @@
 //! PoseRegulator.fmu: plans when initialization ends, from the pose inputs as they stand
-//! then, with tau counted from the experiment's start time; afterwards every
-//! communication point gives commands from the current pose (direct feedthrough) and
-//! each step advances the tracker's integral state (METHOD.md sections 4 to 9). Its
-//! parameters and inputs are the core's descriptors (`posereg::parameters`).
+//! then, with tau counted from the experiment's start time, and plans again at the first
+//! communication point if the pose inputs differ there (a master that sets inputs only
+//! before each step gets the same run as one that sets them during initialization);
+//! afterwards every communication point gives commands from the current pose (direct
+//! feedthrough) and each step advances the tracker's integral state (METHOD.md sections
+//! 4 to 9). Its parameters and inputs are the core's descriptors (`posereg::parameters`).
 
 use fmi2_export::{export_fmi2, Experiment, Failure, Log, Model, Outcome, Phase, Variable};
 use posereg::codes::describe;
 use posereg::geometry::wrap;
 use posereg::parameters::{MEASURED_POSE, REGULATOR};
 use posereg::regulator::{Tracking, MAX_CORRECTION};
-use posereg::{plan, Command, Config, Direction, Enumeration, Family, Pose, Regulator};
+use posereg::{paper, plan, Command, Config, Direction, Enumeration, Family, Pose, Regulator};
 use posereg_fmi::{variables, Causality, UNITS};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -28,13 +30,40 @@ struct Outputs {
     path_length: f64,
 }
 
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+/// A plan and the pose it was made from.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Planned {
+    regulator: Regulator,
+    from: Pose,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PoseRegulator {
     config: Config,
     pose: Pose,
-    /// Planned when initialization ends.
-    regulator: Option<Regulator>,
+    /// Made when initialization ends, remade at the first communication point if the
+    /// pose inputs differ there.
+    planned: Option<Planned>,
+    /// The experiment's start time: tau counts from it.
+    start_time: f64,
+    /// Whether a step was taken: from then on the plan stands.
+    stepped: bool,
     out: Outputs,
+}
+
+impl Default for PoseRegulator {
+    /// The pose inputs start at the Unicycle's default start, so that the defaults alone
+    /// plan (`fmpy simulate PoseRegulator.fmu`).
+    fn default() -> Self {
+        PoseRegulator {
+            config: Config::default(),
+            pose: paper::START,
+            planned: None,
+            start_time: 0.0,
+            stepped: false,
+            out: Outputs::default(),
+        }
+    }
 }
 
 /// Why a call failed: the core's error, or a step without a plan.
@@ -65,6 +94,26 @@ impl PoseRegulator {
     fn plan(&self, start_time: f64) -> Result<Regulator, Problem> {
         let plan = plan(self.pose, &self.config, start_time).map_err(Problem::Planning)?;
         Ok(Regulator::new(&self.config, &plan))
+    }
+
+    /// Plans from the current pose and logs the plan and why it was made.
+    fn replan(&mut self, why: &str, log: &mut Log) -> Result<(), Problem> {
+        let regulator = self.plan(self.start_time)?;
+        let path = regulator.path();
+        log.event(format_args!(
+            "planned {why} from ({}, {}, {} rad), t0 = {} s: {} path, phi = {:.1} deg, {:?}, {:.3} m, arrival at {} s",
+            self.pose.x,
+            self.pose.y,
+            self.pose.theta,
+            self.start_time,
+            path.spec.family.label(),
+            path.start_angle().to_degrees(),
+            path.spec.pass,
+            path.length,
+            self.start_time + self.config.tau
+        ));
+        self.planned = Some(Planned { regulator, from: self.pose });
+        Ok(())
     }
 
     fn outputs(&self, regulator: &Regulator, time: f64) -> Outputs {
@@ -149,28 +198,40 @@ impl Model for PoseRegulator {
     }
 
     fn exit_initialization(&mut self, start_time: f64, log: &mut Log) -> Outcome<Problem> {
-        let regulator = self.plan(start_time)?;
-        let path = regulator.path();
-        log.event(format_args!(
-            "planned from ({}, {}, {} rad) at t = {start_time} s: {} path, phi = {:.1} deg, {:?}, {:.3} m, arrival at {} s",
-            self.pose.x,
-            self.pose.y,
-            self.pose.theta,
-            path.spec.family.label(),
-            path.start_angle().to_degrees(),
-            path.spec.pass,
-            path.length,
-            start_time + self.config.tau
-        ));
-        self.regulator = Some(regulator);
-        Ok(())
+        self.start_time = start_time;
+        match self.replan("when initialization ended", log) {
+            Ok(()) => Ok(()),
+            // a master that sets the inputs only before the first step: plan then
+            Err(e) if self.pose == PoseRegulator::default().pose => {
+                log.warning(format_args!(
+                    "the pose inputs still hold their start values and allow no plan ({e}): \
+                     planning at the first communication point"
+                ));
+                Ok(())
+            }
+            Err(e) => Err(e.into()),
+        }
     }
 
     fn calculate(&mut self, time: f64, phase: Phase, log: &mut Log) -> Outcome<Problem> {
-        self.out = match (phase, &self.regulator) {
-            (Phase::Simulation, Some(regulator)) => self.outputs(regulator, time),
-            (Phase::Simulation, None) => return Err(Failure::fatal(Problem::NotPlanned)),
-            (Phase::Initialization, _) => match self.plan(time) {
+        self.out = match phase {
+            Phase::Simulation => {
+                let current = self.planned.as_ref().is_some_and(|p| self.stepped || p.from == self.pose);
+                if !current && !self.stepped {
+                    self.replan(
+                        match self.planned {
+                            Some(_) => "again at the first communication point (the pose inputs changed)",
+                            None => "at the first communication point",
+                        },
+                        log,
+                    )?;
+                }
+                let Some(planned) = &self.planned else {
+                    return Err(Failure::fatal(Problem::NotPlanned));
+                };
+                self.outputs(&planned.regulator, time)
+            }
+            Phase::Initialization => match self.plan(time) {
                 Ok(trial) => self.outputs(&trial, time),
                 Err(e) => {
                     log.warning(format_args!("outputs hold still until the pose inputs allow a plan: {e}"));
@@ -190,10 +251,11 @@ impl Model for PoseRegulator {
 
     fn do_step(&mut self, _time: f64, h: f64, _log: &mut Log) -> Outcome<Problem> {
         // the layer calculated the outputs at this communication point first
-        let (Some(regulator), Some(tracking)) = (self.regulator.as_mut(), self.out.tracking.as_ref()) else {
+        let (Some(planned), Some(tracking)) = (self.planned.as_mut(), self.out.tracking.as_ref()) else {
             return Err(Failure::fatal(Problem::NotPlanned));
         };
-        regulator.advance(tracking, h);
+        planned.regulator.advance(tracking, h);
+        self.stepped = true;
         Ok(())
     }
 }
