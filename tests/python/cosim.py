@@ -103,7 +103,9 @@ class Loop:
     """A regulator and a plant stepped together; `rows` holds (t, x, y, theta, v, omega,
     z1, z2, x_ref, y_ref, e1, e2) at every communication point."""
 
-    def __init__(self, run: Run, name=""):
+    def __init__(self, run: Run, name="", inputs_in_initialization=True):
+        """`inputs_in_initialization=False`: a master that sets the regulator's pose inputs
+        only before each step, never during initialization mode."""
         self.run = run
         self.regulator = Slave(REGULATOR, f"regulator{name}")
         self.plant = Slave(PLANT, f"plant{name}")
@@ -112,7 +114,8 @@ class Loop:
         for s in (self.regulator, self.plant):
             s.fmu.setupExperiment(startTime=run.start, stopTime=run.stop)
             s.fmu.enterInitializationMode()
-        self.regulator.set(**dict(zip(POSE, self.plant.get(*POSE))))
+        if inputs_in_initialization:
+            self.regulator.set(**dict(zip(POSE, self.plant.get(*POSE))))
         for s in (self.plant, self.regulator):
             s.fmu.exitInitializationMode()
         self.steps = round((run.stop - run.start) / run.step)
@@ -144,8 +147,8 @@ class Loop:
         return self
 
 
-def closed_loop(run: Run, name=""):
-    loop = Loop(run, name)
+def closed_loop(run: Run, name="", inputs_in_initialization=True):
+    loop = Loop(run, name, inputs_in_initialization)
     while loop.advance():
         pass
     return loop.finish()

@@ -130,11 +130,13 @@ def table(path):
 
 
 def test_pose_regulator_inputs_and_outputs():
-    t = table(REGULATOR)
+    t, plant = table(REGULATOR), table(PLANT)
+    # the pose inputs start where the Unicycle starts by default: the defaults alone plan
     for n, unit in {"x": "m", "y": "m", "theta": "rad"}.items():
-        assert t[n][:3] == ("Real", "input", unit) and float(t[n][3]) == 0.0
+        assert t[n][:3] == ("Real", "input", unit) and float(t[n][3]) == float(plant[n + "0"][3])
     outputs = {"v": "m/s", "omega": "rad/s", "x_ref": "m", "y_ref": "m", "z1": "m", "z2": "m", "e1": "m", "e2": "m",
-               "theta_error": "rad", "phi": "rad", "path_length": "m", "direction": None, "family": None}
+               "theta_error": "rad", "phi": "rad", "frame_angle": "rad", "path_length": "m", "direction": None,
+               "family": None}
     for n, unit in outputs.items():
         assert t[n][1:3] == ("output", unit) and t[n][3] is None, n
     assert t["direction"][0] == t["family"][0] == "Integer"

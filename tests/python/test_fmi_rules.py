@@ -113,7 +113,8 @@ def test_outputs_in_initialization_mode_follow_the_inputs_of_that_moment(capsys)
     reg = Slave(REGULATOR, "reg")
     reg.fmu.setupExperiment(startTime=0.0)
     reg.fmu.enterInitializationMode()
-    # the start inputs (0, 0, 0) are the goal: nothing to plan yet, the outputs hold still
+    # a pose on the goal (0, 0, 0): nothing to plan yet, the outputs hold still
+    reg.set(x=0.0, y=0.0, theta=0.0)
     assert reg.get("v", "omega", "family") == [0.0, 0.0, 0]
     assert "[WARNING] outputs hold still" in capsys.readouterr().out
     reg.set(**START)
@@ -220,7 +221,7 @@ def test_planning_is_logged_when_logging_is_on(capsys):
     reg.fmu.enterInitializationMode()
     reg.set(**START)
     reg.fmu.exitInitializationMode()
-    assert "[OK] planned from (3, 2, 3.14" in capsys.readouterr().out
+    assert "[OK] planned when initialization ended from (3, 2, 3.14" in capsys.readouterr().out
     fails(lambda: reg.fmu.setDebugLogging(True, ["logNothing"]), capsys, "unknown log category 'logNothing'")
     reg.fmu.freeInstance()
 

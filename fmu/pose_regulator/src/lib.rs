@@ -46,6 +46,8 @@ pub struct PoseRegulator {
     planned: Option<Planned>,
     /// The experiment's start time: tau counts from it.
     start_time: f64,
+    /// Whether the master has set a pose input (before initialization ended, if read then).
+    pose_given: bool,
     /// Whether a step was taken: from then on the plan stands.
     stepped: bool,
     out: Outputs,
@@ -60,6 +62,7 @@ impl Default for PoseRegulator {
             pose: paper::START,
             planned: None,
             start_time: 0.0,
+            pose_given: false,
             stepped: false,
             out: Outputs::default(),
         }
@@ -94,6 +97,12 @@ impl PoseRegulator {
     fn plan(&self, start_time: f64) -> Result<Regulator, Problem> {
         let plan = plan(self.pose, &self.config, start_time).map_err(Problem::Planning)?;
         Ok(Regulator::new(&self.config, &plan))
+    }
+
+    /// The pose, for a setter: the master has given one.
+    fn given_pose(&mut self) -> &mut Pose {
+        self.pose_given = true;
+        &mut self.pose
     }
 
     /// Plans from the current pose and logs the plan and why it was made.
@@ -156,7 +165,7 @@ impl Model for PoseRegulator {
     fn variables() -> Vec<Variable<Self>> {
         let mut table: Vec<V> =
             variables(REGULATOR, Causality::Parameter, |m: &Self| &m.config, |m| &mut m.config).collect();
-        table.extend(variables(MEASURED_POSE, Causality::Input, |m: &Self| &m.pose, |m| &mut m.pose));
+        table.extend(variables(MEASURED_POSE, Causality::Input, |m: &Self| &m.pose, PoseRegulator::given_pose));
         table.extend([
             V::output("v", "Linear velocity command").real_output("m/s", |m: &Self| m.out.command.v).feedthrough(),
             V::output("omega", "Angular velocity command")
@@ -186,8 +195,12 @@ impl Model for PoseRegulator {
             V::output("family", format!("Chosen path: {}, 0 not planned yet", describe(Family::CHOICES)))
                 .integer_output(|m: &Self| m.out.family)
                 .discrete(),
-            V::output("phi", "Start tangent angle of the chosen path")
+            V::output("phi", "Start tangent angle of the chosen path (world axes)")
                 .real_output("rad", |m: &Self| m.out.phi)
+                .display_unit("deg")
+                .discrete(),
+            V::output("frame_angle", "Turn alpha of the frame the chosen path was built in (0: the paper's)")
+                .real_output("rad", |m: &Self| m.out.frame_angle)
                 .display_unit("deg")
                 .discrete(),
             V::output("path_length", "Length of the chosen path")
@@ -202,10 +215,10 @@ impl Model for PoseRegulator {
         match self.replan("when initialization ended", log) {
             Ok(()) => Ok(()),
             // a master that sets the inputs only before the first step: plan then
-            Err(e) if self.pose == PoseRegulator::default().pose => {
+            Err(e) if !self.pose_given => {
                 log.warning(format_args!(
-                    "the pose inputs still hold their start values and allow no plan ({e}): \
-                     planning at the first communication point"
+                    "the pose inputs were not set during initialization and their start values allow no plan \
+                     ({e}): planning at the first communication point"
                 ));
                 Ok(())
             }
