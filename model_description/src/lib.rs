@@ -1,9 +1,21 @@
 //! A typed FMI 2.0 co-simulation `modelDescription.xml`: the structs follow the XSD
 //! (fmi2ModelDescription.xsd) in element order, so what serde writes is valid by
-//! construction; `to_xml` stamps a GUID derived from the rest of the content.
+//! construction; `to_xml` stamps a GUID derived from the rest of the content. The `ssp`
+//! module writes SSP 1.0 system structures and parameter sets the same way.
+
+pub mod ssp;
 
 use serde::Serialize;
 use sha2::{Digest, Sha256};
+
+/// An XML document: the declaration, then `value` indented by two spaces.
+fn document<T: Serialize>(value: &T) -> Result<String, quick_xml::SeError> {
+    let mut body = String::new();
+    let mut ser = quick_xml::se::Serializer::new(&mut body);
+    ser.indent(' ', 2);
+    value.serialize(ser)?;
+    Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
+}
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(rename = "fmiModelDescription")]
@@ -252,11 +264,7 @@ fn space_separated<S: serde::Serializer>(deps: &Option<Vec<usize>>, s: S) -> Res
 
 impl ModelDescription {
     fn serialize(&self) -> Result<String, quick_xml::SeError> {
-        let mut body = String::new();
-        let mut ser = quick_xml::se::Serializer::new(&mut body);
-        ser.indent(' ', 2);
-        Serialize::serialize(self, ser)?;
-        Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
+        document(self)
     }
 
     /// The GUID of this description: a digest of its content with the GUID left empty,

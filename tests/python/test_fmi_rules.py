@@ -77,18 +77,19 @@ def test_bad_parameters_are_named(capsys):
 
 
 def test_planning_failures_are_errors_not_nan(capsys):
-    reg = Slave(REGULATOR, "reg")
-    reg.fmu.setupExperiment(startTime=0.0)
-    reg.fmu.enterInitializationMode()
-    reg.set(x=0.0, y=0.0, theta=1.0)  # on the goal (0, 0, 0)
-    fails(reg.fmu.exitInitializationMode, capsys, "the start is already on the goal")
-    reg.fmu.freeInstance()
-    reg = Slave(REGULATOR, "reg")
-    reg.set(v_max=0.1)
-    reg.fmu.enterInitializationMode()
-    reg.set(**START)
-    fails(reg.fmu.exitInitializationMode, capsys, "tau = 30 s is too short")
-    reg.fmu.freeInstance()
+    # the first communication point decides (a master may set its inputs only then): the
+    # outputs hold still until it, and its step is the error, naming the cause
+    for parameters, pose, cause in [({}, {"x": 0.0, "y": 0.0, "theta": 1.0}, "the start is already on the goal"),
+                                    ({"v_max": 0.1}, START, "tau = 30 s is too short")]:
+        reg = Slave(REGULATOR, "reg")
+        reg.set(**parameters)
+        reg.fmu.setupExperiment(startTime=0.0)
+        reg.fmu.enterInitializationMode()
+        reg.set(**pose)
+        reg.fmu.exitInitializationMode()
+        assert reg.get("v", "omega", "family") == [0.0, 0.0, 0]
+        fails(lambda: reg.fmu.doStep(0.0, 0.01), capsys, cause)
+        reg.fmu.freeInstance()
 
 
 def test_non_finite_inputs_are_refused(capsys):

@@ -47,7 +47,7 @@ def test_start_values_that_allow_no_plan_wait_for_the_first_communication_point(
     reg.fmu.setupExperiment(startTime=0.0)
     reg.fmu.enterInitializationMode()
     reg.fmu.exitInitializationMode()
-    assert "were not set during initialization" in capsys.readouterr().out
+    assert "allow no plan" in capsys.readouterr().out  # the first communication point decides
     reg.set(x=0.0, y=0.0, theta=0.0)
     reg.fmu.doStep(0.0, 0.01)
     assert "planned at the first communication point from (0, 0, 0 rad)" in capsys.readouterr().out

@@ -11,6 +11,7 @@
 //!   cycles under valgrind memcheck (0 errors, 0 bytes definitely lost).
 
 mod accuracy;
+mod ssp;
 
 use std::fs;
 use std::io::Write;
@@ -82,25 +83,29 @@ fn fmu() -> Result<Vec<PathBuf>> {
     for krate in MODELS {
         let library_path = release.join(format!("lib{}.so", krate.replace('-', "_")));
         let xml = description(&library_path)?;
-        let id = model_identifier(&xml)?;
+        let id = model_identifier(&xml)?.to_string();
         let library = fs::read(&library_path).map_err(|e| format!("{}: {e}", library_path.display()))?;
         let path = out_dir.join(format!("{id}.fmu"));
-        pack(&path, &xml, id, &library)?;
+        pack(
+            &path,
+            vec![("modelDescription.xml".into(), xml.into_bytes()), (format!("binaries/linux64/{id}.so"), library)],
+        )?;
         println!("wrote {}", path.display());
         written.push(path);
     }
+    let system = ssp::write(&out_dir, &written)?;
+    println!("wrote {}", system.display());
     Ok(written)
 }
 
-fn pack(path: &Path, xml: &str, id: &str, library: &[u8]) -> Result {
+/// A zip archive (deflate) of (name, bytes) entries.
+fn pack(path: &Path, entries: Vec<(String, Vec<u8>)>) -> Result {
     let file = fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-    let entries: [(String, &[u8]); 2] =
-        [("modelDescription.xml".into(), xml.as_bytes()), (format!("binaries/linux64/{id}.so"), library)];
     for (name, bytes) in entries {
         zip.start_file(name, options).map_err(|e| e.to_string())?;
-        zip.write_all(bytes).map_err(|e| e.to_string())?;
+        zip.write_all(&bytes).map_err(|e| e.to_string())?;
     }
     zip.finish().map_err(|e| e.to_string())?;
     Ok(())

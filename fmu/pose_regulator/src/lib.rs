@@ -1,8 +1,11 @@
 //! PoseRegulator.fmu: plans when initialization ends, from the pose inputs as they stand
-//! then, with tau counted from the experiment's start time, and plans again at the first
-//! communication point if the pose inputs differ there (a master that sets inputs only
-//! before each step gets the same run as one that sets them during initialization);
-//! afterwards every communication point gives commands from the current pose (direct
+//! then, with tau counted from the experiment's start time; plans again at the first
+//! communication point if the pose inputs differ there, and once more at the second if
+//! the pose jumped by more than 1 m in the first step (a master that sets inputs only
+//! before each step, or feeds its connectors' initial zeros first, gets the same run as
+//! one that sets them during initialization); a pose that allows no plan keeps the plan
+//! there is, and without one the outputs hold still until the first step, which is then
+//! the error. Afterwards every communication point gives commands from the current pose (direct
 //! feedthrough) and each step advances the tracker's integral state (METHOD.md sections
 //! 4 to 9). Its parameters and inputs are the core's descriptors (`posereg::parameters`).
 
@@ -46,10 +49,9 @@ pub struct PoseRegulator {
     planned: Option<Planned>,
     /// The experiment's start time: tau counts from it.
     start_time: f64,
-    /// Whether the master has set a pose input (before initialization ended, if read then).
-    pose_given: bool,
-    /// Whether a step was taken: from then on the plan stands.
-    stepped: bool,
+    /// Steps taken (counted up to 2): the plan follows the pose inputs until the first
+    /// step, and once more at the second communication point after a jump (`Late`).
+    steps: u8,
     out: Outputs,
 }
 
@@ -62,8 +64,7 @@ impl Default for PoseRegulator {
             pose: paper::START,
             planned: None,
             start_time: 0.0,
-            pose_given: false,
-            stepped: false,
+            steps: 0,
             out: Outputs::default(),
         }
     }
@@ -97,12 +98,6 @@ impl PoseRegulator {
     fn plan(&self, start_time: f64) -> Result<Regulator, Problem> {
         let plan = plan(self.pose, &self.config, start_time).map_err(Problem::Planning)?;
         Ok(Regulator::new(&self.config, &plan))
-    }
-
-    /// The pose, for a setter: the master has given one.
-    fn given_pose(&mut self) -> &mut Pose {
-        self.pose_given = true;
-        &mut self.pose
     }
 
     /// Plans from the current pose and logs the plan and why it was made.
@@ -165,7 +160,7 @@ impl Model for PoseRegulator {
     fn variables() -> Vec<Variable<Self>> {
         let mut table: Vec<V> =
             variables(REGULATOR, Causality::Parameter, |m: &Self| &m.config, |m| &mut m.config).collect();
-        table.extend(variables(MEASURED_POSE, Causality::Input, |m: &Self| &m.pose, PoseRegulator::given_pose));
+        table.extend(variables(MEASURED_POSE, Causality::Input, |m: &Self| &m.pose, |m| &mut m.pose));
         table.extend([
             V::output("v", "Linear velocity command").real_output("m/s", |m: &Self| m.out.command.v).feedthrough(),
             V::output("omega", "Angular velocity command")
@@ -214,35 +209,54 @@ impl Model for PoseRegulator {
         self.start_time = start_time;
         match self.replan("when initialization ended", log) {
             Ok(()) => Ok(()),
-            // a master that sets the inputs only before the first step: plan then
-            Err(e) if !self.pose_given => {
-                log.warning(format_args!(
-                    "the pose inputs were not set during initialization and their start values allow no plan \
-                     ({e}): planning at the first communication point"
+            // masters that set no inputs during initialization, or their buffers' initial
+            // zeros (the toolbox's container): the first communication point decides
+            Err(e) => {
+                log.event(format_args!(
+                    "the pose inputs at the end of initialization allow no plan ({e}): planning at the first \
+                     communication point"
                 ));
                 Ok(())
             }
-            Err(e) => Err(e.into()),
         }
     }
 
     fn calculate(&mut self, time: f64, phase: Phase, log: &mut Log) -> Outcome<Problem> {
         self.out = match phase {
             Phase::Simulation => {
-                let current = self.planned.as_ref().is_some_and(|p| self.stepped || p.from == self.pose);
-                if !current && !self.stepped {
-                    self.replan(
-                        match self.planned {
-                            Some(_) => "again at the first communication point (the pose inputs changed)",
-                            None => "at the first communication point",
-                        },
-                        log,
-                    )?;
-                }
-                let Some(planned) = &self.planned else {
-                    return Err(Failure::fatal(Problem::NotPlanned));
+                let why = match (&self.planned, self.steps) {
+                    (None, 0) => Some("at the first communication point"),
+                    (Some(p), 0) if p.from != self.pose => {
+                        Some("again at the first communication point (the pose inputs changed)")
+                    }
+                    // a master that gave its connectors' initial values at the first step
+                    // (fmpy's simulate_ssp gives 0): the plant's pose arrives one step late
+                    (Some(p), 1) if (p.from.position() - self.pose.position()).norm() > MAX_CORRECTION => Some(
+                        "again at the second communication point: the pose jumped by more than 1 m in the first \
+                         step, so the first pose input was not the plant's",
+                    ),
+                    _ => None,
                 };
-                self.outputs(&planned.regulator, time)
+                // a pose that allows no plan (an event, not a warning: masters such as the
+                // toolbox's container stop at fmi2Warning): fmpy's simulate_ssp gives 0 at the first point,
+                // which may be the goal, and reads the second point's outputs before it sets
+                // the inputs; the toolbox's container reads outputs before its first inputs
+                if let Some(Err(e)) = why.map(|why| self.replan(why, log)) {
+                    match &self.planned {
+                        Some(p) => log.event(format_args!(
+                            "the pose inputs at t = {time} s allow no plan ({e}): keeping the plan made from \
+                             ({}, {}, {} rad)",
+                            p.from.x, p.from.y, p.from.theta
+                        )),
+                        None => log.event(format_args!(
+                            "outputs hold still until the pose inputs allow a plan, which the first step needs: {e}"
+                        )),
+                    }
+                }
+                match &self.planned {
+                    Some(planned) => self.outputs(&planned.regulator, time),
+                    None => self.placeholder(),
+                }
             }
             Phase::Initialization => match self.plan(time) {
                 Ok(trial) => self.outputs(&trial, time),
@@ -264,11 +278,15 @@ impl Model for PoseRegulator {
 
     fn do_step(&mut self, _time: f64, h: f64, _log: &mut Log) -> Outcome<Problem> {
         // the layer calculated the outputs at this communication point first
+        if self.planned.is_none() {
+            // the layer's calculate found no plan at this point: say why
+            return Err(self.plan(self.start_time).err().map_or(Failure::fatal(Problem::NotPlanned), Failure::from));
+        }
         let (Some(planned), Some(tracking)) = (self.planned.as_mut(), self.out.tracking.as_ref()) else {
             return Err(Failure::fatal(Problem::NotPlanned));
         };
         planned.regulator.advance(tracking, h);
-        self.stepped = true;
+        self.steps = self.steps.saturating_add(1).min(2);
         Ok(())
     }
 }
