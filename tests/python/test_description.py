@@ -57,7 +57,9 @@ def test_packed_description_is_the_librarys_own(path):
     describe.restype = ctypes.c_char_p
     with zipfile.ZipFile(path) as z:
         assert z.read("modelDescription.xml").decode() == describe().decode()
-        assert sorted(z.namelist()) == sorted(["modelDescription.xml", f"binaries/linux64/{path.stem}.so"])
+        assert sorted(z.namelist()) == sorted(["modelDescription.xml", f"binaries/linux64/{path.stem}.so", "model.png",
+                                               "documentation/index.html", "documentation/closed_loop.png",
+                                               "documentation/licenses/LICENSE.txt"])
         assert all(i.compress_type == zipfile.ZIP_DEFLATED for i in z.infolist())
 
 

@@ -1,5 +1,7 @@
 //! Project commands:
-//! - `cargo xtask fmu`: release libraries packed into target/fmu/PoseRegulator.fmu and Unicycle.fmu;
+//! - `cargo xtask fmu`: release libraries packed into target/fmu/PoseRegulator.fmu and Unicycle.fmu
+//!   (with documentation/, model.png and the license), their `_ref.csv`/`_ref.opt`, and the
+//!   closed loop as target/fmu/PoseRegulation.ssp;
 //! - `cargo xtask demo`: the FMUs, the Python venv, then the default closed loop through the packed FMUs;
 //! - `cargo xtask test`: every Rust test, the FMUs, the venv, every Python test, the accuracy suite
 //!   (`--check`) and, where valgrind is installed, the memory check;
@@ -11,6 +13,7 @@
 //!   cycles under valgrind memcheck (0 errors, 0 bytes definitely lost).
 
 mod accuracy;
+mod docs;
 mod ssp;
 
 use std::fs;
@@ -86,10 +89,11 @@ fn fmu() -> Result<Vec<PathBuf>> {
         let id = model_identifier(&xml)?.to_string();
         let library = fs::read(&library_path).map_err(|e| format!("{}: {e}", library_path.display()))?;
         let path = out_dir.join(format!("{id}.fmu"));
-        pack(
-            &path,
-            vec![("modelDescription.xml".into(), xml.into_bytes()), (format!("binaries/linux64/{id}.so"), library)],
-        )?;
+        let mut entries = vec![(format!("binaries/linux64/{id}.so"), library)];
+        entries.extend(docs::entries(&id, &xml)?);
+        entries.insert(0, ("modelDescription.xml".into(), xml.into_bytes()));
+        pack(&path, entries)?;
+        docs::reference(&out_dir, &id)?;
         println!("wrote {}", path.display());
         written.push(path);
     }

@@ -31,6 +31,17 @@ pub struct UnitSpec {
     pub display: Option<(&'static str, f64)>,
 }
 
+/// Who made the model, its version and terms, and the tool that wrote the FMU: the
+/// model description's author, version, copyright, license and generationTool.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct About {
+    pub author: &'static str,
+    pub version: &'static str,
+    pub copyright: &'static str,
+    pub license: &'static str,
+    pub generation_tool: &'static str,
+}
+
 /// The co-simulation capability flags of the model description.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Capabilities {
@@ -210,7 +221,11 @@ fn describe<M: Model>(table: &[Variable<M>]) -> Result<ModelDescription, String>
         model_name: M::NAME.to_string(),
         guid: String::new(),
         description: M::DESCRIPTION.to_string(),
-        generation_tool: format!("fmi2-export {}", env!("CARGO_PKG_VERSION")),
+        author: M::ABOUT.author.to_string(),
+        version: M::ABOUT.version.to_string(),
+        copyright: M::ABOUT.copyright.to_string(),
+        license: M::ABOUT.license.to_string(),
+        generation_tool: M::ABOUT.generation_tool.to_string(),
         variable_naming_convention: "flat",
         number_of_event_indicators: 0,
         co_simulation: CoSimulation {

@@ -21,7 +21,7 @@ pub mod states;
 pub mod variables;
 
 pub use api::*;
-pub use definition::{Capabilities, Definition, Experiment, Slot, UnitSpec};
+pub use definition::{About, Capabilities, Definition, Experiment, Slot, UnitSpec};
 pub use instance::{Log, State};
 pub use variables::Variable;
 
@@ -85,6 +85,8 @@ pub trait Model: Default + Clone + Serialize + DeserializeOwned + Send + Sync + 
     const UNITS: &'static [UnitSpec];
     /// What the logEvents category reports.
     const EVENTS: &'static str;
+    /// Author, version, copyright, license and generation tool of the model description.
+    const ABOUT: About;
     /// The capability flags of the model description; the layer's by default.
     const CAPABILITIES: Capabilities = Capabilities::LAYER;
 

@@ -3,7 +3,7 @@
 //! FMU state serialization, and the description derived from the table.
 
 use fmi2_export::ffi::*;
-use fmi2_export::{self as api, Definition, Experiment, Log, Model, Outcome, Phase, UnitSpec, Variable};
+use fmi2_export::{self as api, About, Definition, Experiment, Log, Model, Outcome, Phase, UnitSpec, Variable};
 use serde::{Deserialize, Serialize};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::ptr;
@@ -28,6 +28,8 @@ impl Model for Toy {
         UnitSpec { name: "m", m: 1, s: 0, rad: 0, display: None },
     ];
     const EVENTS: &'static str = "Log events: initialization";
+    const ABOUT: About =
+        About { author: "tests", version: "0", copyright: "none", license: "none", generation_tool: "layer tests" };
 
     fn variables() -> Vec<Variable<Self>> {
         type V = Variable<Toy>;

@@ -155,6 +155,7 @@ impl Model for PoseRegulator {
         offline parabolic/cubic path planner and PIC or super-twisting tracking of a virtual point";
     const DEFAULT_EXPERIMENT: Experiment = Experiment { start_time: 0.0, stop_time: 32.0, step_size: 0.01 };
     const UNITS: &'static [fmi2_export::UnitSpec] = UNITS;
+    const ABOUT: fmi2_export::About = posereg_fmi::ABOUT;
     const EVENTS: &'static str = "Log events: initialization, planning, state changes";
 
     fn variables() -> Vec<Variable<Self>> {

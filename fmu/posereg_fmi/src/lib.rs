@@ -2,10 +2,19 @@
 //! descriptors (`posereg::parameters`), so that a parameter's name, description, unit,
 //! bounds and rule are written once, in the core; and the units they use.
 
-use fmi2_export::{Model, UnitSpec, Variable};
+use fmi2_export::{About, Model, UnitSpec, Variable};
 use posereg::parameters::{Access, Kind, Param};
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+/// The posereg FMUs' author, version (the workspace's), terms and generation tool.
+pub const ABOUT: About = About {
+    author: "the posereg authors",
+    version: env!("CARGO_PKG_VERSION"),
+    copyright: "Copyright (c) 2026 the posereg authors",
+    license: "MIT (documentation/licenses/LICENSE.txt)",
+    generation_tool: concat!("posereg ", env!("CARGO_PKG_VERSION")),
+};
 
 /// Every unit the posereg FMUs' variables name.
 pub const UNITS: &[UnitSpec] = &[
