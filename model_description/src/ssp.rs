@@ -2,6 +2,7 @@
 //! the structs follow the SSP 1.0 schemas (SystemStructureDescription.xsd,
 //! SystemStructureCommon.xsd, SystemStructureParameterValues.xsd) in element order.
 
+pub use crate::BaseUnit;
 use serde::Serialize;
 
 const SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
@@ -170,23 +171,9 @@ pub struct Units {
 pub struct Unit {
     #[serde(rename = "@name")]
     pub name: String,
+    /// The same exponents as the model description's (ssc:BaseUnit's attributes).
     #[serde(rename = "ssc:BaseUnit")]
     pub base_unit: BaseUnit,
-}
-
-/// SI exponents; zero ones are left out.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct BaseUnit {
-    #[serde(rename = "@m", skip_serializing_if = "is_zero")]
-    pub m: i32,
-    #[serde(rename = "@s", skip_serializing_if = "is_zero")]
-    pub s: i32,
-    #[serde(rename = "@rad", skip_serializing_if = "is_zero")]
-    pub rad: i32,
-}
-
-fn is_zero(x: &i32) -> bool {
-    *x == 0
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
