@@ -175,8 +175,18 @@ fn cases_json(pairs: &str) -> Result<Value, String> {
             let s = c.scenario();
             let mut plant = values(START_POSE, &s.start);
             plant.extend(values(PLANT, &s.plant));
-            json!({"run": c.run, "pair": c.pair.index, "draw": c.pair.draw.label(), "targeted": c.targeted(),
-                   "regulator": values(REGULATOR, &s.config), "plant": plant, "run_parameters": values(RUN, &s)})
+            // the native loop's end, which an FMU run of the same case must reproduce
+            let native = match simulate(&s) {
+                Ok(o) => {
+                    let last = o.trajectory.last().map(|r| r.pose);
+                    json!({"final_pose": last, "summary": o.summary.end, "mse": o.summary.mse})
+                }
+                Err(e) => json!({"error": e.to_string()}),
+            };
+            json!({"run": c.run, "pair": c.pair.index, "seed": suite::SEED.wrapping_add(c.pair.index as u64),
+                   "draw": c.pair.draw.label(), "targeted": c.targeted(), "planner": c.planner.code(),
+                   "controller": c.controller.label(), "regulator": values(REGULATOR, &s.config), "plant": plant,
+                   "run_parameters": values(RUN, &s), "native": native})
         })
         .collect();
     Ok(Value::Array(cases))

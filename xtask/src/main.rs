@@ -8,6 +8,8 @@
 //! - `cargo xtask results`: the README's parameter and results tables, regenerated from the code;
 //! - `cargo xtask accuracy [--pairs N] [--check]`: the seeded 2000-pair accuracy suite of both
 //!   planners on every core (table, target/accuracy/runs.csv and accuracy.png, README table);
+//! - `cargo xtask campaign [--runs N] [--workers N | --scheduler ADDRESS] [--resume]`: the suite's
+//!   first N runs through the packed FMUs on Dask (xtask/campaign), target/campaign/runs.parquet;
 //! - `cargo xtask fuzz [CALLS]`: the FMUs, then the seeded fuzzer with CALLS calls (default 1 000 000);
 //! - `cargo xtask valgrind`: the FMUs, then a C master's closed loop and 1000 instantiate/free
 //!   cycles under valgrind memcheck (0 errors, 0 bytes definitely lost).
@@ -208,6 +210,18 @@ fn valgrind(fmus: &[PathBuf]) -> Result {
     Ok(())
 }
 
+/// The Dask campaign (xtask/campaign) through the packed FMUs; `args` go to it.
+fn campaign(args: &[String]) -> Result {
+    fmu()?;
+    run(cargo().args(["build", "--release", "-p", "posereg-cli"]))?; // it exports the suite's cases
+    let python = venv()?;
+    run(Command::new(python)
+        .args(["-m", "xtask.campaign", "--target"])
+        .arg(target_dir())
+        .args(args)
+        .current_dir(root()))
+}
+
 /// The fuzzer test with more calls.
 fn fuzz(calls: &str) -> Result {
     calls.parse::<u64>().map_err(|_| format!("fuzz: '{calls}' is not a number of calls"))?;
@@ -239,7 +253,9 @@ fn main() -> ExitCode {
         Some("fuzz") => fuzz(args.get(1).map_or("1000000", String::as_str)),
         Some("valgrind") => fmu().and_then(|fmus| valgrind(&fmus)),
         Some("accuracy") => accuracy::accuracy(&args[1..]),
-        _ => Err("usage: cargo xtask (fmu | demo | test | results | accuracy [--pairs N] [--check] | fuzz [CALLS] \
+        Some("campaign") => campaign(&args[1..]),
+        _ => Err("usage: cargo xtask (fmu | demo | test | results | accuracy [--pairs N] [--check] \
+                  | campaign [--runs N] [--workers N | --scheduler ADDRESS] [--resume] | fuzz [CALLS] \
                   | valgrind)"
             .to_string()),
     };
