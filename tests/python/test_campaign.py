@@ -28,14 +28,17 @@ def rows_of(directory):
         return [{k: r[k] for k in SAME} for r in csv.DictReader(f)]
 
 
-def test_a_campaign_writes_every_run_sorted_and_equal_to_native(tmp_path):
-    rows, _ = campaign(FMU_DIR, POSEREG, tmp_path, 16, workers=2, batch=3)
-    assert sorted(rows) == list(range(16))
-    table = pq.read_table(tmp_path / "runs.parquet").to_pydict()
-    assert table["run"] == list(range(16))
+def test_two_workers_write_every_run_sorted_equal_to_one_worker_and_to_native(tmp_path):
+    two, one = tmp_path / "two", tmp_path / "one"
+    rows, _ = campaign(FMU_DIR, POSEREG, two, 30, workers=2, batch=3)
+    assert sorted(rows) == list(range(30))
+    table = pq.read_table(two / "runs.parquet").to_pydict()
+    assert table["run"] == list(range(30))
     for r in rows.values():
         assert r["error"] == "" and r["fmu_vs_native"] <= 1e-9, r
     assert len({r["worker"] for r in rows.values()}) == 2, "both workers took tasks"
+    campaign(FMU_DIR, POSEREG, one, 30, workers=1, batch=7)
+    assert rows_of(two) == rows_of(one)
 
 
 def test_a_killed_campaign_resumed_has_the_rows_of_an_uninterrupted_one(tmp_path):

@@ -24,7 +24,9 @@ POSE = ("x", "y", "theta")
 
 def suite_cases(posereg, runs):
     """The suite's first `runs` runs, with their FMU parameters and native results."""
-    out = subprocess.run([str(posereg), "cases", str(runs)], capture_output=True, text=True, check=True)
+    # every pair has at least two runs (both planners): half as many pairs suffice
+    pairs = max(1, math.ceil(runs / 2))
+    out = subprocess.run([str(posereg), "cases", str(pairs)], capture_output=True, text=True, check=True)
     return json.loads(out.stdout)[:runs]
 
 
