@@ -238,10 +238,10 @@ impl Model for PoseRegulator {
                     ),
                     _ => None,
                 };
-                // a pose that allows no plan (an event, not a warning: masters such as the
-                // toolbox's container stop at fmi2Warning): fmpy's simulate_ssp gives 0 at the first point,
+                // a pose that allows no plan: fmpy's simulate_ssp gives 0 at the first point,
                 // which may be the goal, and reads the second point's outputs before it sets
-                // the inputs; the toolbox's container reads outputs before its first inputs
+                // the inputs; the toolbox's container reads outputs before its first inputs.
+                // Logged as an event: such masters stop at an fmi2Warning.
                 if let Some(Err(e)) = why.map(|why| self.replan(why, log)) {
                     match &self.planned {
                         Some(p) => log.event(format_args!(
