@@ -121,6 +121,14 @@ pub enum Access<S> {
     Choice { get: fn(&S) -> i32, set: fn(&mut S, i32) -> Option<()> },
 }
 
+/// A parameter's value as `Param::value` reads it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Value {
+    Real(f64),
+    /// An enumeration's code.
+    Code(i32),
+}
+
 /// A parameter and where it lives in `S`.
 pub struct Param<S: 'static> {
     pub parameter: Parameter,
@@ -154,6 +162,14 @@ impl<S> Param<S> {
         match self.access {
             Access::Real { .. } => self.set_real(s, text.trim().parse().map_err(|_| not_a_number())?),
             Access::Choice { .. } => self.set_code(s, text.trim().parse().map_err(|_| not_a_number())?),
+        }
+    }
+
+    /// The value held in `s`.
+    pub fn value(&self, s: &S) -> Value {
+        match self.access {
+            Access::Real { get, .. } => Value::Real(get(s)),
+            Access::Choice { get, .. } => Value::Code(get(s)),
         }
     }
 

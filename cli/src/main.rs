@@ -4,7 +4,7 @@
 //! and messages are the core's parameter descriptors.
 
 use posereg::codes::Enumeration;
-use posereg::parameters::{Access, Kind, Param, Parameter, PLANT, REGULATOR, RUN, START_POSE};
+use posereg::parameters::{self, Kind, Param, Parameter, PLANT, REGULATOR, RUN, START_POSE};
 use posereg::planner::{Candidate, Verdict};
 use posereg::sim::Outcome;
 use posereg::{plan, simulate, suite, Plan, Push, Scenario, Vec2};
@@ -154,9 +154,9 @@ fn plan_json(plan: &Plan) -> Value {
 
 /// The value `p` reads in `s`: a number, or an enumeration's code.
 fn value<S>(p: &Param<S>, s: &S) -> Value {
-    match p.access {
-        Access::Real { get, .. } => json!(get(s)),
-        Access::Choice { get, .. } => json!(get(s)),
+    match p.value(s) {
+        parameters::Value::Real(x) => json!(x),
+        parameters::Value::Code(c) => json!(c),
     }
 }
 

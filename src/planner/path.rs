@@ -201,8 +201,8 @@ impl Curve {
 
     /// The largest |curvature| (1/m), from the graph's |D''| / (1 + D'^2)^(3/2), which
     /// turning the frame keeps (33 points, refined around their local maxima: a
-    /// near-cusp's peak is narrow); and the tangent's total turning (rad) over sigma in [LATE, 1], from
-    /// the graph's tangent angle atan D' at 33 points.
+    /// near-cusp's peak is narrow); and the tangent's total turning (rad) over sigma in
+    /// [LATE, 1], from the graph's tangent angle atan D' at 33 points.
     pub fn bends(&self) -> Bends {
         let curvature = |sigma: f64| {
             let (d1, d2) = self.slopes(sigma);

@@ -11,12 +11,12 @@ use model_description::ssp::{
     BaseUnit, Component, Connection, Connections, Connector, ConnectorKind, DefaultExperiment, Elements, Parameter,
     ParameterBindings, ParameterSet, RealConnector, System, SystemStructureDescription, Unit, Value,
 };
-use posereg::parameters::{Access, Param, PLANT, REGULATOR, START_POSE};
+use posereg::parameters::{self, Param, PLANT, REGULATOR, START_POSE};
 use posereg::{paper, Gains, Scenario};
 use std::fs;
 use std::path::{Path, PathBuf};
 
-/// The components: (name, FMU file name).
+/// The components' names in the SSP.
 const REGULATOR_NAME: &str = "regulator";
 const PLANT_NAME: &str = "plant";
 
@@ -51,9 +51,9 @@ fn parameters<S>(table: &[Param<S>], s: &S, prefix: &str) -> Vec<Parameter> {
         .iter()
         .map(|p| Parameter {
             name: format!("{prefix}{}", p.parameter.name()),
-            value: match p.access {
-                Access::Real { get, .. } => Value::Real { value: get(s) },
-                Access::Choice { get, .. } => Value::Integer { value: get(s) },
+            value: match p.value(s) {
+                parameters::Value::Real(value) => Value::Real { value },
+                parameters::Value::Code(value) => Value::Integer { value },
             },
         })
         .collect()
