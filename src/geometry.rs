@@ -1,5 +1,6 @@
 //! Plane vectors, poses and the angle conventions of METHOD.md section 1.
 
+use crate::math;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
 use std::ops::{Add, Mul, Neg, Sub};
@@ -25,7 +26,7 @@ impl Vec2 {
         self.x * o.y - self.y * o.x
     }
     pub fn norm(self) -> f64 {
-        self.x.hypot(self.y)
+        math::hypot(self.x, self.y)
     }
     pub fn norm_squared(self) -> f64 {
         self.dot(self)
@@ -39,7 +40,7 @@ impl Vec2 {
     }
     /// The angle of the vector, in (-pi, pi].
     pub fn angle(self) -> f64 {
-        self.y.atan2(self.x)
+        math::atan2(self.y, self.x)
     }
 }
 
@@ -70,13 +71,13 @@ impl Mul<f64> for Vec2 {
 
 /// u(a) = (cos a, sin a): the unit vector at angle a.
 pub fn u(a: f64) -> Vec2 {
-    let (s, c) = a.sin_cos();
+    let (s, c) = math::sin_cos(a);
     Vec2::new(c, s)
 }
 
 /// n(a) = (-sin a, cos a): u(a) turned a quarter left.
 pub fn n(a: f64) -> Vec2 {
-    let (s, c) = a.sin_cos();
+    let (s, c) = math::sin_cos(a);
     Vec2::new(-s, c)
 }
 
@@ -92,7 +93,7 @@ pub fn wrap(a: f64) -> f64 {
 
 /// Angle between two lines (directions taken modulo pi), in [0, pi/2].
 pub fn line_angle(a: Vec2, b: Vec2) -> f64 {
-    a.cross(b).abs().atan2(a.dot(b).abs())
+    math::atan2(a.cross(b).abs(), a.dot(b).abs())
 }
 
 /// A planar pose: position in metres, heading in radians counter-clockwise from +x.

@@ -7,7 +7,7 @@
 //! The mathematics and the paper's scenarios are in METHOD.md (shared with the project);
 //! the names of the math (`tau`, `kp`, `z_d`, ...) are used as they are there.
 //!
-//! Pure Rust: no FFI, no unsafe, no I/O.
+//! Pure Rust: no FFI, no unsafe, no I/O, and the same bits on every platform (`math`).
 
 #![forbid(unsafe_code)]
 
@@ -15,6 +15,7 @@ pub mod codes;
 pub mod controller;
 pub mod error;
 pub mod geometry;
+pub mod math;
 pub mod ode;
 pub mod paper;
 pub mod parameters;

@@ -3,6 +3,7 @@
 
 use crate::error::Error;
 use crate::geometry::{Pose, Vec2};
+use crate::math;
 use crate::ode::rk4;
 use crate::parameters::{validate, PLANT};
 use crate::planner::limit;
@@ -30,7 +31,7 @@ impl Disturbance {
         Disturbance { offset, amplitude: 0.0, frequency: 0.0 }
     }
     pub fn at(&self, t: f64) -> f64 {
-        self.offset + self.amplitude * (TAU * self.frequency * t).sin()
+        self.offset + self.amplitude * math::sin(TAU * self.frequency * t)
     }
     fn is_constant(&self) -> bool {
         self.amplitude == 0.0 || self.frequency == 0.0
@@ -86,7 +87,7 @@ impl Unicycle {
         let dt = h / n as f64;
         let rate = |t: f64, p: [f64; 3]| -> [f64; 3] {
             let v = w.v + self.d1.at(t);
-            let (s, c) = p[2].sin_cos();
+            let (s, c) = math::sin_cos(p[2]);
             [v * c + push.x, v * s + push.y, w.omega + self.d2.at(t)]
         };
         let p = (0..n).fold([pose.x, pose.y, pose.theta], |p, i| rk4(rate, t + i as f64 * dt, p, dt));
@@ -99,9 +100,9 @@ pub fn arc(pose: Pose, v: f64, omega: f64, h: f64, push: Vec2) -> Pose {
     let half = 0.5 * omega * h;
     let mid = pose.theta + half;
     // sin(half)/half, by its series where the quotient loses precision
-    let sinc = if half.abs() < 1e-4 { 1.0 - half * half / 6.0 } else { half.sin() / half };
+    let sinc = if half.abs() < 1e-4 { 1.0 - half * half / 6.0 } else { math::sin(half) / half };
     let ds = v * h * sinc;
-    let (s, c) = mid.sin_cos();
+    let (s, c) = math::sin_cos(mid);
     Pose::new(pose.x + ds * c + push.x * h, pose.y + ds * s + push.y * h, pose.theta + omega * h)
 }
 

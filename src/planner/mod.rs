@@ -7,6 +7,7 @@ pub mod path;
 
 use crate::error::Error;
 use crate::geometry::{line_angle, u, wrap, Direction, Pose, Vec2};
+use crate::math;
 use crate::parameters::Parameter;
 use crate::parameters::{validate, MEASURED_POSE};
 use crate::reference::{Reference, Shape, TimeLaw};
@@ -216,7 +217,7 @@ pub const LENGTH_WEIGHT: f64 = 0.2;
 /// length L: the exact solution attracts with tan(d/2) decaying like exp(-s / l) per
 /// metre s of axle path (METHOD.md 11.2), so d_end = 2 atan(tan(d0 / 2) exp(-L / l)).
 pub fn residual_heading(mismatch: f64, length: f64, l: f64) -> f64 {
-    2.0 * ((mismatch / 2.0).tan() * (-length / l).exp()).atan()
+    2.0 * math::atan(math::tan(mismatch / 2.0) * math::exp(-length / l))
 }
 
 /// The cubics' start-angle grid: 0, delta, 2 delta, ... up to pi.

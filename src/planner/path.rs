@@ -4,6 +4,7 @@
 //! the world's turned by alpha (METHOD.md 11.1; alpha = 0 is the paper's frame).
 
 use crate::geometry::{u, Vec2};
+use crate::math;
 use crate::peak::peak;
 use serde::{Deserialize, Serialize};
 
@@ -116,7 +117,7 @@ impl Curve {
     /// cubic's start angle in that frame (ignored by parabolas).
     pub fn new(family: Family, start: Vec2, theta_f: f64, phi: f64, alpha: f64) -> Result<Curve, Singularity> {
         let axis = family.free_axis();
-        let (sin_a, cos_a) = if alpha == 0.0 { (0.0, 1.0) } else { alpha.sin_cos() };
+        let (sin_a, cos_a) = if alpha == 0.0 { (0.0, 1.0) } else { math::sin_cos(alpha) };
         let (start, theta_f) = (start.turned((cos_a, -sin_a)), theta_f - alpha);
         let g = slope(axis, theta_f).ok_or(Singularity::GoalHeading)?;
         let (f0, d0) = axis.split(start);
@@ -212,7 +213,7 @@ impl Curve {
         let mut late_turn = 0.0;
         let mut previous: Option<f64> = None;
         for k in 0..=32 {
-            let angle = self.slopes(LATE + (1.0 - LATE) * k as f64 / 32.0).0.atan();
+            let angle = math::atan(self.slopes(LATE + (1.0 - LATE) * k as f64 / 32.0).0);
             late_turn += previous.map_or(0.0, |p| (angle - p).abs());
             previous = Some(angle);
         }
@@ -222,7 +223,7 @@ impl Curve {
     /// Angle of the tangent line at the start (world axes), in [0, pi).
     pub fn start_angle(&self) -> f64 {
         let d = self.derivative(0.0);
-        d.y.atan2(d.x).rem_euclid(std::f64::consts::PI)
+        math::atan2(d.y, d.x).rem_euclid(std::f64::consts::PI)
     }
 }
 

@@ -1,16 +1,46 @@
-/* A small FMI 2.0 master in C for the memory checks (valgrind): it loads both FMUs'
- * libraries, closes the default loop (PoseRegulator -> Unicycle, Gauss-Seidel, 3200 steps
- * of 10 ms), round-trips an FMU state through bytes, leaves one state for
- * fmi2FreeInstance to free, and instantiates and frees each FMU 1000 times.
+/* A small FMI 2.0 master in C, for the memory checks (valgrind) and for the foreign
+ * binaries (win64 under wine, aarch64 Linux under qemu): it loads both unpacked FMUs'
+ * libraries for its platform, closes the default loop (PoseRegulator -> Unicycle,
+ * Gauss-Seidel, 3200 steps of 10 ms), round-trips an FMU state through bytes, leaves one
+ * state for fmi2FreeInstance to free, and instantiates and frees each FMU 1000 times.
+ * It prints the final pose in decimal and as the bits of each double, so that runs on
+ * different platforms can be compared exactly.
  *
- *     master PoseRegulator.so Unicycle.so      (exit 0 when the robot reaches the goal) */
+ *     master PoseRegulator/ Unicycle/      (unpacked FMUs; exit 0 when the robot reaches the goal) */
 
-#include <dlfcn.h>
+#include <inttypes.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#ifdef _WIN32
+#include <windows.h>
+#define PLATFORM "win64"
+#define SUFFIX ".dll"
+static void *open_library(const char *path) { return (void *)LoadLibraryA(path); }
+static void *library_symbol(void *lib, const char *name) { return (void *)(uintptr_t)GetProcAddress((HMODULE)lib, name); }
+static void close_library(void *lib) { FreeLibrary((HMODULE)lib); }
+static const char *library_error(void) {
+    static char text[48];
+    snprintf(text, sizeof text, "LoadLibrary failed: error %lu", (unsigned long)GetLastError());
+    return text;
+}
+#else
+#include <dlfcn.h>
+#ifdef __APPLE__
+#define PLATFORM "darwin64"
+#define SUFFIX ".dylib"
+#else
+#define PLATFORM "linux64" /* also on aarch64 Linux: FMI 2.0 has no other name */
+#define SUFFIX ".so"
+#endif
+static void *open_library(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
+static void *library_symbol(void *lib, const char *name) { return dlsym(lib, name); }
+static void close_library(void *lib) { dlclose(lib); }
+static const char *library_error(void) { return dlerror(); }
+#endif
 
 typedef void *Component;
 typedef int Status;
@@ -24,7 +54,7 @@ typedef struct {
 
 typedef struct {
     void *lib;
-    const char *xml;
+    char *xml;
     char guid[64];
     Component (*instantiate)(const char *, int, const char *, const char *, const Callbacks *, int, int);
     void (*free_instance)(Component);
@@ -59,7 +89,7 @@ static void logger(void *env, const char *name, Status status, const char *categ
 }
 
 static void *symbol(void *lib, const char *name) {
-    void *s = dlsym(lib, name);
+    void *s = library_symbol(lib, name);
     if (!s) {
         fprintf(stderr, "missing %s\n", name);
         exit(2);
@@ -67,21 +97,52 @@ static void *symbol(void *lib, const char *name) {
     return s;
 }
 
-static Fmu load(const char *path) {
-    Fmu f;
-    f.lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (!f.lib) {
-        fprintf(stderr, "%s\n", dlerror());
+/* the whole of a file, NUL-terminated */
+static char *read_file(const char *path) {
+    FILE *file = fopen(path, "rb");
+    if (!file) {
+        fprintf(stderr, "cannot open %s\n", path);
         exit(2);
     }
-    const char *(*describe)(void) = (const char *(*)(void))symbol(f.lib, "fmu_model_description");
-    f.xml = describe();
-    const char *guid = strstr(f.xml, "guid=\"");
-    if (!guid) exit(2);
-    guid += 6;
-    size_t n = strcspn(guid, "\"");
-    memcpy(f.guid, guid, n < 63 ? n : 63);
-    f.guid[n < 63 ? n : 63] = 0;
+    fseek(file, 0, SEEK_END);
+    long size = ftell(file);
+    fseek(file, 0, SEEK_SET);
+    char *text = malloc((size_t)size + 1);
+    if (!text || fread(text, 1, (size_t)size, file) != (size_t)size) exit(2);
+    text[size] = 0;
+    fclose(file);
+    return text;
+}
+
+/* the value of the first attribute `name` in the XML, copied into `out` */
+static void attribute(const char *xml, const char *name, char *out, size_t capacity) {
+    char key[64];
+    snprintf(key, sizeof key, " %s=\"", name);
+    const char *at = strstr(xml, key);
+    if (!at) {
+        fprintf(stderr, "the model description has no %s\n", name);
+        exit(2);
+    }
+    at += strlen(key);
+    size_t n = strcspn(at, "\"");
+    if (n >= capacity) exit(2);
+    memcpy(out, at, n);
+    out[n] = 0;
+}
+
+static Fmu load(const char *dir) {
+    Fmu f;
+    char path[4096], id[256];
+    snprintf(path, sizeof path, "%s/modelDescription.xml", dir);
+    f.xml = read_file(path);
+    attribute(f.xml, "guid", f.guid, sizeof f.guid);
+    attribute(f.xml, "modelIdentifier", id, sizeof id);
+    snprintf(path, sizeof path, "%s/binaries/" PLATFORM "/%s" SUFFIX, dir, id);
+    f.lib = open_library(path);
+    if (!f.lib) {
+        fprintf(stderr, "%s: %s\n", path, library_error());
+        exit(2);
+    }
     *(void **)&f.instantiate = symbol(f.lib, "fmi2Instantiate");
     *(void **)&f.free_instance = symbol(f.lib, "fmi2FreeInstance");
     *(void **)&f.setup = symbol(f.lib, "fmi2SetupExperiment");
@@ -116,7 +177,7 @@ static const Callbacks CALLBACKS = {logger, NULL, NULL, NULL, NULL};
 
 int main(int argc, char **argv) {
     if (argc != 3) {
-        fprintf(stderr, "usage: master PoseRegulator.so Unicycle.so\n");
+        fprintf(stderr, "usage: master PoseRegulator/ Unicycle/  (unpacked FMUs)\n");
         return 2;
     }
     Fmu reg = load(argv[1]), plant = load(argv[2]);
@@ -173,9 +234,14 @@ int main(int argc, char **argv) {
         plant.free_instance(b);
     }
     double distance = hypot(pose[0], pose[1]);
+    uint64_t bits[3];
+    memcpy(bits, pose, sizeof bits);
     printf("final pose (%.6f, %.6f, %.6f), axle %.4f m from the goal, %d errors logged\n", pose[0], pose[1], pose[2],
            distance, errors);
-    dlclose(reg.lib);
-    dlclose(plant.lib);
+    printf("final pose bits %016" PRIx64 " %016" PRIx64 " %016" PRIx64 "\n", bits[0], bits[1], bits[2]);
+    close_library(reg.lib);
+    close_library(plant.lib);
+    free(reg.xml);
+    free(plant.xml);
     return distance < 0.01 && errors == 0 ? 0 : 1;
 }

@@ -5,6 +5,7 @@ import ctypes
 import hashlib
 import json
 import math
+import os
 import pathlib
 import subprocess
 import sys
@@ -51,16 +52,26 @@ def test_fmutool_check(path):
     assert "No semantic error against the FMI-2 standard" in r.stdout
 
 
+# the platforms `cargo xtask test` packed (all three unless it ran with --native)
+PLATFORMS = os.environ.get("POSEREG_PLATFORMS", "linux64 win64 darwin64").split()
+LIBRARY = {"linux64": "so", "win64": "dll", "darwin64": "dylib"}
+
+
 @ALL
-def test_packed_description_is_the_librarys_own(path):
-    describe = library(path).fmu_model_description
-    describe.restype = ctypes.c_char_p
+def test_packed_content(path):
+    binaries = [f"binaries/{p}/{path.stem}.{LIBRARY[p]}" for p in PLATFORMS]
     with zipfile.ZipFile(path) as z:
-        assert z.read("modelDescription.xml").decode() == describe().decode()
-        assert sorted(z.namelist()) == sorted(["modelDescription.xml", f"binaries/linux64/{path.stem}.so", "model.png",
-                                               "documentation/index.html", "documentation/closed_loop.png",
-                                               "documentation/licenses/LICENSE.txt"])
+        assert sorted(z.namelist()) == sorted(["modelDescription.xml", "model.png", "documentation/index.html",
+                                               "documentation/closed_loop.png",
+                                               "documentation/licenses/LICENSE.txt"] + binaries)
         assert all(i.compress_type == zipfile.ZIP_DEFLATED for i in z.infolist())
+        description = z.read("modelDescription.xml")
+    aarch64 = path.parent / "linux-aarch64" / path.name
+    if PLATFORMS != ["linux64"]:
+        with zipfile.ZipFile(aarch64) as z:  # the same FMU, with the aarch64 Linux library as linux64's
+            assert z.read("modelDescription.xml") == description
+            assert f"binaries/linux64/{path.stem}.so" in z.namelist()
+            assert not any(n.startswith(("binaries/win64", "binaries/darwin64")) for n in z.namelist())
 
 
 @ALL
@@ -81,10 +92,13 @@ def test_value_references_are_unique(path):
 
 
 @ALL
-def test_exports_all_34_functions(path):
-    lib = library(path)
-    missing = [f for f in FUNCTIONS if not hasattr(lib, f)]
-    assert len(FUNCTIONS) == 34 and missing == []
+def test_exports_the_34_functions_and_nothing_else(path):
+    library(path)  # it loads
+    _, directory = unpacked(path)
+    so = pathlib.Path(directory) / "binaries" / "linux64" / f"{path.stem}.so"
+    nm = subprocess.run(["nm", "-D", "--defined-only", "--extern-only", str(so)], capture_output=True, text=True,
+                        check=True)
+    assert len(FUNCTIONS) == 34 and sorted(line.split()[-1] for line in nm.stdout.splitlines()) == sorted(FUNCTIONS)
 
 
 @ALL

@@ -12,19 +12,28 @@
 //!   first N runs through the packed FMUs on Dask (xtask/campaign), target/campaign/runs.parquet;
 //! - `cargo xtask fuzz [CALLS]`: the FMUs, then the seeded fuzzer with CALLS calls (default 1 000 000);
 //! - `cargo xtask valgrind`: the FMUs, then a C master's closed loop and 1000 instantiate/free
-//!   cycles under valgrind memcheck (0 errors, 0 bytes definitely lost).
+//!   cycles under valgrind memcheck (0 errors, 0 bytes definitely lost);
+//! - `cargo xtask foreign`: the FMUs, then the C master on the win64 binaries under wine and
+//!   the aarch64 Linux ones under qemu, bit for bit against linux64.
+//!
+//! `--native` builds the FMUs for this machine only (binaries/linux64), not for every platform.
 
 mod accuracy;
 mod docs;
+mod masters;
+mod platforms;
 mod ssp;
 
+use platforms::Platform;
+use std::collections::BTreeMap;
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 use std::time::Instant;
 
-/// The model crates: each is packed into the FMU its model description names.
+/// The model crates: each is packed into the FMU its model description names, which
+/// its `<model>-description` binary prints (`pose-regulator-fmu`: `pose-regulator-description`).
 const MODELS: [&str; 2] = ["pose-regulator-fmu", "unicycle-fmu"];
 
 type Result<T = ()> = std::result::Result<T, String>;
@@ -49,21 +58,15 @@ fn cargo() -> Command {
     c
 }
 
-/// The model description a built model library returns from `fmu_model_description`.
-fn description(library: &Path) -> Result<String> {
-    let fail = |e: libloading::Error| format!("{}: {e}", library.display());
-    // SAFETY: the library is one of ours, built just now; loading it runs no
-    // initialisers, and the symbol has the signature `export_fmi2!` gives it.
-    unsafe {
-        let lib = libloading::Library::new(library).map_err(fail)?;
-        let describe: libloading::Symbol<unsafe extern "C" fn() -> *const std::ffi::c_char> =
-            lib.get(b"fmu_model_description").map_err(fail)?;
-        let xml = describe();
-        if xml.is_null() {
-            return Err(format!("{}: the model's variable table is inconsistent", library.display()));
-        }
-        Ok(std::ffi::CStr::from_ptr(xml).to_string_lossy().into_owned())
+/// The model description, from the model crate's `<model>-description` binary (the
+/// libraries export only the 34 FMI functions).
+fn description(krate: &str) -> Result<String> {
+    let binary = target_dir().join("release").join(format!("{}-description", krate.trim_end_matches("-fmu")));
+    let out = Command::new(&binary).output().map_err(|e| format!("{}: {e}", binary.display()))?;
+    if !out.status.success() {
+        return Err(format!("{}: {}", binary.display(), String::from_utf8_lossy(&out.stderr).trim()));
     }
+    String::from_utf8(out.stdout).map_err(|e| format!("{}: {e}", binary.display()))
 }
 
 /// The modelIdentifier attribute of a model description.
@@ -72,32 +75,51 @@ fn model_identifier(xml: &str) -> Result<&str> {
     rest.split('"').next().ok_or_else(|| "unterminated modelIdentifier".to_string())
 }
 
-/// Builds the release libraries and packs each FMU from its library and the XML the
-/// library itself returns.
-fn fmu() -> Result<Vec<PathBuf>> {
+/// Builds the release libraries (for every platform, or with `native` for this one
+/// only) and packs each FMU from them and the XML its model crate prints.
+fn fmu(native: bool) -> Result<Vec<PathBuf>> {
     let mut build = cargo();
     build.args(["build", "--release"]);
     for krate in MODELS {
         build.args(["-p", krate]);
     }
     run(&mut build)?;
-    let release = target_dir().join("release");
+    let platforms: &[Platform] = if native { std::slice::from_ref(&platforms::NATIVE) } else { &platforms::ALL };
+    let python = if native { PathBuf::new() } else { venv()? };
+    platforms::build(platforms, &MODELS, &python)?;
     let out_dir = target_dir().join("fmu");
+    for platform in &platforms::ALL {
+        if !platform.fmu_dir.is_empty() {
+            let _ = fs::remove_dir_all(out_dir.join(platform.fmu_dir)); // no stale FMU of a platform not built
+        }
+    }
     fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
     let mut written = Vec::new();
     for krate in MODELS {
-        let library_path = release.join(format!("lib{}.so", krate.replace('-', "_")));
-        let xml = description(&library_path)?;
+        let xml = description(krate)?;
         let id = model_identifier(&xml)?.to_string();
-        let library = fs::read(&library_path).map_err(|e| format!("{}: {e}", library_path.display()))?;
-        let path = out_dir.join(format!("{id}.fmu"));
-        let mut entries = vec![(format!("binaries/linux64/{id}.so"), library)];
-        entries.extend(docs::entries(&id, &xml)?);
-        entries.insert(0, ("modelDescription.xml".into(), xml.into_bytes()));
-        pack(&path, entries)?;
+        let docs = docs::entries(&id, &xml)?;
+        let mut fmus: BTreeMap<&str, Vec<(String, Vec<u8>)>> = BTreeMap::new();
+        for platform in platforms {
+            let library_path = platform.library(krate);
+            platforms::check(platform, &library_path)?;
+            let library = fs::read(&library_path).map_err(|e| format!("{}: {e}", library_path.display()))?;
+            let name = format!("binaries/{}/{id}.{}", platform.folder, platform.extension());
+            fmus.entry(platform.fmu_dir).or_default().push((name, library));
+        }
+        for (dir, binaries) in fmus {
+            let path = out_dir.join(dir).join(format!("{id}.fmu"));
+            let mut entries = vec![("modelDescription.xml".to_string(), xml.clone().into_bytes())];
+            entries.extend(binaries);
+            entries.extend(docs.iter().cloned());
+            fs::create_dir_all(path.parent().unwrap_or(&out_dir)).map_err(|e| e.to_string())?;
+            pack(&path, entries)?;
+            println!("wrote {}", path.display());
+            if dir.is_empty() {
+                written.push(path);
+            }
+        }
         docs::reference(&out_dir, &id)?;
-        println!("wrote {}", path.display());
-        written.push(path);
     }
     let system = ssp::write(&out_dir, &written)?;
     println!("wrote {}", system.display());
@@ -137,82 +159,49 @@ fn venv() -> Result<PathBuf> {
     Ok(python)
 }
 
-fn demo() -> Result {
-    fmu()?;
+fn demo(native: bool) -> Result {
+    fmu(native)?;
     let python = venv()?;
     run(Command::new(python).arg(root().join("xtask/demo.py")).arg(target_dir()).current_dir(root()))
 }
 
-fn test() -> Result {
+fn test(native: bool) -> Result {
     let started = Instant::now();
     run(cargo().args(["test", "--workspace", "--release"]))?;
     run(cargo().args(["build", "--release", "-p", "posereg-cli"]))?; // the Python tests compare with it
-    let fmus = fmu()?;
+    let fmus = fmu(native)?;
     let python = venv()?;
-    run(Command::new(python)
+    let packed = if native { std::slice::from_ref(&platforms::NATIVE) } else { &platforms::ALL[..] };
+    let platforms: Vec<&str> = packed.iter().filter(|p| p.fmu_dir.is_empty()).map(|p| p.folder).collect();
+    run(Command::new(&python)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/python"])
         .env("POSEREG_TARGET_DIR", target_dir())
+        .env("POSEREG_PLATFORMS", platforms.join(" "))
         .current_dir(root()))?;
     accuracy::accuracy(&["--check".to_string()])?; // the full suite: its targets and the README's table
     if Command::new("valgrind").arg("--version").output().is_ok_and(|o| o.status.success()) {
-        valgrind(&fmus)?;
+        masters::valgrind(&fmus)?;
     } else {
         println!("note: valgrind is not installed, so the memory check did not run (.ci/run installs it)");
+    }
+    if native {
+        println!("note: --native: no foreign binaries were built, so none ran under wine or qemu");
+    } else {
+        masters::foreign(&fmus, &python)?;
     }
     println!("cargo xtask test: all passed in {:.0} s", started.elapsed().as_secs_f64());
     Ok(())
 }
 
-/// The libraries inside the packed FMUs, extracted to `dir`.
-fn unpack_libraries(fmus: &[PathBuf], dir: &Path) -> Result<Vec<PathBuf>> {
-    fs::create_dir_all(dir).map_err(|e| e.to_string())?;
-    let mut libraries = Vec::new();
-    for fmu in fmus {
-        let id = fmu.file_stem().and_then(|s| s.to_str()).ok_or("an FMU without a name")?;
-        let file = fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
-        let mut archive = zip::ZipArchive::new(file).map_err(|e| e.to_string())?;
-        let mut entry = archive.by_name(&format!("binaries/linux64/{id}.so")).map_err(|e| e.to_string())?;
-        let path = dir.join(format!("{id}.so"));
-        let mut out = fs::File::create(&path).map_err(|e| e.to_string())?;
-        std::io::copy(&mut entry, &mut out).map_err(|e| e.to_string())?;
-        libraries.push(path);
-    }
-    Ok(libraries)
-}
-
-/// The C master of tests/c under valgrind memcheck, on the packed FMUs' libraries.
-fn valgrind(fmus: &[PathBuf]) -> Result {
-    let dir = target_dir().join("valgrind");
-    let mut libraries = unpack_libraries(fmus, &dir)?;
-    libraries.sort(); // PoseRegulator, Unicycle: the master's argument order
-    let master = dir.join("master");
-    run(Command::new(std::env::var("CC").unwrap_or_else(|_| "cc".into()))
-        .args(["-O1", "-g", "-Wall", "-Wextra", "-Werror", "-o"])
-        .arg(&master)
-        .arg(root().join("tests/c/master.c"))
-        .args(["-ldl", "-lm"]))?;
-    let out = Command::new("valgrind")
-        .args(["--error-exitcode=1", "--leak-check=full", "--errors-for-leak-kinds=definite"])
-        .arg(&master)
-        .args(&libraries)
-        .output()
-        .map_err(|e| format!("cannot run valgrind: {e}"))?;
-    let report = String::from_utf8_lossy(&out.stderr);
-    let lines =
-        |key: &str| report.lines().filter(|l| l.contains(key)).map(|l| l.trim().to_string()).collect::<Vec<_>>();
-    print!("{}", String::from_utf8_lossy(&out.stdout));
-    for line in lines("ERROR SUMMARY").iter().chain(&lines("definitely lost")).chain(&lines("in use at exit")) {
-        println!("valgrind: {line}");
-    }
-    if !out.status.success() || !report.contains("definitely lost: 0 bytes") && report.contains("definitely lost") {
-        return Err(format!("valgrind found memory errors or leaks:\n{report}"));
-    }
-    Ok(())
+/// The FMUs for every platform, then their closed loop under wine and qemu.
+fn foreign() -> Result {
+    let fmus = fmu(false)?;
+    masters::foreign(&fmus, &venv()?)
 }
 
 /// The Dask campaign (xtask/campaign) through the packed FMUs; `args` go to it.
-fn campaign(args: &[String]) -> Result {
-    fmu()?;
+fn campaign(args: &[String], native: bool) -> Result {
+    fmu(native)?;
     run(cargo().args(["build", "--release", "-p", "posereg-cli"]))?; // it exports the suite's cases
     let python = venv()?;
     run(Command::new(python)
@@ -223,9 +212,9 @@ fn campaign(args: &[String]) -> Result {
 }
 
 /// The fuzzer test with more calls.
-fn fuzz(calls: &str) -> Result {
+fn fuzz(calls: &str, native: bool) -> Result {
     calls.parse::<u64>().map_err(|_| format!("fuzz: '{calls}' is not a number of calls"))?;
-    fmu()?;
+    fmu(native)?;
     let python = venv()?;
     run(Command::new(python)
         .args(["-m", "pytest", "-q", "-s", "-p", "no:cacheprovider", "tests/python/test_fuzz.py"])
@@ -244,19 +233,23 @@ fn results() -> Result {
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let native = args.iter().any(|a| a == "--native");
+    args.retain(|a| a != "--native");
     let result = match args.first().map(String::as_str) {
-        Some("fmu") => fmu().map(|_| ()),
-        Some("demo") => demo(),
-        Some("test") => test(),
+        Some("fmu") => fmu(native).map(|_| ()),
+        Some("demo") => demo(native),
+        Some("test") => test(native),
         Some("results") => results(),
-        Some("fuzz") => fuzz(args.get(1).map_or("1000000", String::as_str)),
-        Some("valgrind") => fmu().and_then(|fmus| valgrind(&fmus)),
+        Some("fuzz") => fuzz(args.get(1).map_or("1000000", String::as_str), native),
+        Some("valgrind") => fmu(native).and_then(|fmus| masters::valgrind(&fmus)),
+        Some("foreign") => foreign(),
         Some("accuracy") => accuracy::accuracy(&args[1..]),
-        Some("campaign") => campaign(&args[1..]),
+        Some("campaign") => campaign(&args[1..], native),
         _ => Err("usage: cargo xtask (fmu | demo | test | results | accuracy [--pairs N] [--check] \
                   | campaign [--runs N] [--workers N | --scheduler ADDRESS] [--resume] | fuzz [CALLS] \
-                  | valgrind)"
+                  | valgrind | foreign) [--native]\n\
+                  --native: build the FMUs for this machine only (linux64), not for every platform"
             .to_string()),
     };
     match result {

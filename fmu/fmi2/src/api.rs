@@ -113,16 +113,6 @@ pub fn version() -> *const c_char {
     c"2.0".as_ptr()
 }
 
-/// The model description XML as a C string, valid while the library is loaded, or null
-/// if the table is inconsistent.
-pub fn description_xml<M: Model>(definition: DefinitionFn<M>) -> *const c_char {
-    match catch_unwind(definition) {
-        // the slot keeps the definition, and so the string, until the library is unloaded
-        Ok(Ok(d)) => d.xml.as_ptr(),
-        _ => ptr::null(),
-    }
-}
-
 /// A message to the importer before any instance exists.
 unsafe fn early_log(functions: *const fmi2CallbackFunctions, name: fmi2String, message: &str) {
     // SAFETY: a non-null callback table is readable (the safety contract).

@@ -85,6 +85,22 @@ impl<M: Model> Definition<M> {
     }
 }
 
+/// The body of a model crate's `<crate>-description` binary: prints the model
+/// description that `cargo xtask fmu` packs as modelDescription.xml, or names what makes
+/// the table inconsistent.
+pub fn print_description<M: Model>() -> std::process::ExitCode {
+    match Definition::<M>::build() {
+        Ok(definition) => {
+            print!("{}", definition.xml());
+            std::process::ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("{}: {e}", M::NAME);
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
 /// Where `export_fmi2!` keeps a model's definition: built on first use and shared by
 /// the instances; emptied when the library is unloaded, so that a master that loads and
 /// unloads the FMU leaks nothing.

@@ -1,7 +1,8 @@
 //! `export_fmi2!(Model)`: the 34 unprefixed C symbols of an FMI 2.0 co-simulation FMU,
-//! each a one-line call into the generic layer, the model's definition built once per
-//! process, and `fmu_model_description`, which returns the model description XML (the
-//! packer reads it from the built library).
+//! each a one-line call into the generic layer, and the model's definition built once
+//! per process. They are the library's only exports: the packer gets the model
+//! description from the model crate's `<crate>-description` binary
+//! ([`print_description`](crate::print_description)).
 
 #[macro_export]
 macro_rules! export_fmi2 {
@@ -29,12 +30,6 @@ macro_rules! export_fmi2 {
             #[cfg(any(target_os = "linux", target_os = "android", target_os = "freebsd"))]
             extern "C" fn teardown() {
                 DEFINITION.clear();
-            }
-
-            /// The model description XML, NUL-terminated; null if the table is inconsistent.
-            #[no_mangle]
-            pub extern "C" fn fmu_model_description() -> *const c_char {
-                api::description_xml::<M>(definition)
             }
 
             #[no_mangle]

@@ -21,7 +21,7 @@ pub mod states;
 pub mod variables;
 
 pub use api::*;
-pub use definition::{About, Capabilities, Definition, Experiment, Slot, UnitSpec};
+pub use definition::{print_description, About, Capabilities, Definition, Experiment, Slot, UnitSpec};
 pub use instance::{Log, State};
 pub use variables::Variable;
 

@@ -84,6 +84,14 @@ const TABLE: [(Function, &str, [bool; 5]); 30] = [
     (GetStringStatus,          "fmi2GetStringStatus",           [O,   O,   X,   X,   O]),
 ];
 
+/// The 34 C functions of an FMI 2.0 co-simulation FMU, the only symbols its library
+/// exports: the four without an instance, then the table's.
+pub fn exports() -> impl Iterator<Item = &'static str> {
+    ["fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate", "fmi2FreeInstance"]
+        .into_iter()
+        .chain(TABLE.iter().map(|row| row.1))
+}
+
 const COLUMNS: [State; 5] =
     [State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated, State::Error];
 
@@ -114,5 +122,11 @@ mod tests {
         }
         assert!(DoStep.allowed_in(State::StepComplete) && !DoStep.allowed_in(State::Error));
         assert!(!Reset.allowed_in(State::Fatal));
+    }
+
+    #[test]
+    fn an_fmu_exports_34_distinct_functions() {
+        let names: std::collections::BTreeSet<_> = exports().collect();
+        assert_eq!(names.len(), 34);
     }
 }

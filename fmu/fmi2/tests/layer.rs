@@ -329,8 +329,6 @@ fn the_description_comes_from_the_table() {
     let guid = definition.guid();
     assert!(xml.contains(&format!("guid=\"{guid}\"")));
     assert!(xml.contains(r#"<Category name="logEvents" description="Log events: initialization"/>"#));
-    let xml_ptr = api::description_xml::<Toy>(self::definition);
-    assert_eq!(unsafe { CStr::from_ptr(xml_ptr) }.to_str().unwrap(), xml);
 }
 
 #[test]

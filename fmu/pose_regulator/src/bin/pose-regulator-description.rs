@@ -1,0 +1,4 @@
+//! Prints PoseRegulator's model description (what `cargo xtask fmu` packs).
+fn main() -> std::process::ExitCode {
+    fmi2_export::print_description::<pose_regulator_fmu::PoseRegulator>()
+}
