@@ -46,7 +46,12 @@ macro_rules! enumeration {
     };
 }
 
-enumeration!(ControllerKind { Pic = 1 "PIC", Stc = 2 "STC" });
+enumeration!(ControllerKind {
+    Pic = 1 "PIC",
+    Stc = 2 "STC",
+    Tracker = 3 "Kanayama tracker (baseline)",
+    Stabiliser = 4 "Aicardi stabiliser (baseline)",
+});
 enumeration!(DirectionMode { Auto = 0 "Algorithm 2 picks", Forward = 1 "forward only", Backward = 2 "backward only" });
 enumeration!(Target { VirtualPoint = 0 "virtual point on the goal (paper)", Axle = 1 "axle centre on the goal" });
 enumeration!(TimeLaw { Quintic = 0 "quintic", Linear = 1 "linear" });
@@ -76,7 +81,7 @@ mod tests {
         round_trips::<PlannerKind>();
         round_trips::<Family>();
         round_trips::<Direction>();
-        assert_eq!(describe(ControllerKind::CHOICES), "1 PIC, 2 STC");
+        assert_eq!(&describe(ControllerKind::CHOICES)[..12], "1 PIC, 2 STC");
         assert_eq!(Direction::Backward.code(), -1);
     }
 }

@@ -1,21 +1,29 @@
-//! The two robust trackers of METHOD.md section 4 as sampled-data objects: `output`
-//! gives the commands from the sample at t_k without changing state, `advance`
-//! applies the forward-Euler update of the integral states over [t_k, t_k + h].
+//! The controllers as sampled-data objects: the two robust trackers of METHOD.md
+//! section 4 and the two baselines of section 13 (`baseline`). `output` gives the
+//! commands from the sample at t_k without changing state, `advance` applies the
+//! forward-Euler update of the integral states over [t_k, t_k + h] (the baselines have none).
 
+use crate::baseline;
 use crate::geometry::Vec2;
 use crate::plant::Command;
 use crate::virtual_point::VirtualPoint;
 use serde::{Deserialize, Serialize};
 
-/// What a tracker sees at a sampling instant.
+/// What a controller sees at a sampling instant.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Sample {
     /// Measured heading (rad).
     pub theta: f64,
-    /// Tracking error e = z - z_d (m).
+    /// Position error e = z - z_d (m): of the controlled point for PIC and STC, of the
+    /// axle centre from the reference robot's (tracker) or from the goal (stabiliser).
     pub e: Vec2,
     /// Reference velocity z_d' (m/s), exact.
     pub z_d_dot: Vec2,
+    /// The reference heading (rad): the reference robot's theta_r, or the goal's for the
+    /// stabiliser. PIC and STC steer by z_d' alone.
+    pub heading: f64,
+    /// Its rate (rad/s): the reference robot's omega_r, 0 for the stabiliser.
+    pub turn_rate: f64,
 }
 
 /// Which tracker, with its gains.
@@ -25,6 +33,12 @@ pub enum Gains {
     Pic { kp: f64, ki: f64 },
     /// Super-twisting sliding mode: k1 (m^1/2/s), k2 (m/s^2).
     Stc { k1: f64, k2: f64 },
+    /// Virtual reference robot tracker (Kanayama et al. 1990, METHOD.md 13): kx (1/s),
+    /// ky (1/m^2), ktheta (1/m).
+    Tracker { kx: f64, ky: f64, ktheta: f64 },
+    /// Polar stabiliser (Aicardi et al. 1995, METHOD.md 13): gamma (1/s), k_alpha (1/s),
+    /// h_theta (1).
+    Stabiliser { gamma: f64, k_alpha: f64, h_theta: f64 },
 }
 
 impl Gains {
@@ -37,6 +51,8 @@ impl Gains {
         match self {
             Gains::Pic { .. } => ControllerKind::Pic,
             Gains::Stc { .. } => ControllerKind::Stc,
+            Gains::Tracker { .. } => ControllerKind::Tracker,
+            Gains::Stabiliser { .. } => ControllerKind::Stabiliser,
         }
     }
 
@@ -45,49 +61,95 @@ impl Gains {
         match self {
             Gains::Pic { kp, ki } => Gains::Pic { kp: kp * k, ki: ki * k },
             Gains::Stc { k1, k2 } => Gains::Stc { k1: k1 * k, k2: k2 * k },
+            Gains::Tracker { kx, ky, ktheta } => Gains::Tracker { kx: kx * k, ky: ky * k, ktheta: ktheta * k },
+            Gains::Stabiliser { gamma, k_alpha, h_theta } => {
+                Gains::Stabiliser { gamma: gamma * k, k_alpha: k_alpha * k, h_theta: h_theta * k }
+            }
         }
     }
 }
 
-/// Which tracker; `GainSet::select` picks its pair of gains.
+/// Which controller; `GainSet::select` picks its gains.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum ControllerKind {
     Pic,
     Stc,
+    /// The virtual reference robot tracker: a baseline (METHOD.md 13).
+    Tracker,
+    /// The polar stabiliser: a baseline that plans nothing (METHOD.md 13).
+    Stabiliser,
 }
 
-/// All four gains, as an FMU holds them whichever tracker is chosen.
+impl ControllerKind {
+    /// Whether it follows a planned path (all but the stabiliser).
+    pub fn plans(self) -> bool {
+        self != ControllerKind::Stabiliser
+    }
+
+    /// Whether it drives a virtual point at l from the axle (PIC, STC); the baselines
+    /// steer the axle centre itself.
+    pub fn steers_virtual_point(self) -> bool {
+        matches!(self, ControllerKind::Pic | ControllerKind::Stc)
+    }
+}
+
+/// Every gain, as an FMU holds them whichever controller is chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GainSet {
     pub kp: f64,
     pub ki: f64,
     pub k1: f64,
     pub k2: f64,
+    pub kx: f64,
+    pub ky: f64,
+    pub ktheta: f64,
+    pub gamma: f64,
+    pub k_alpha: f64,
+    pub h_theta: f64,
 }
 
 impl GainSet {
-    /// The paper's gains: kp = ki = 1.5, k1 = 0.6, k2 = 0.03.
-    pub const PAPER: GainSet = GainSet { kp: 1.5, ki: 1.5, k1: 0.6, k2: 0.03 };
+    /// The paper's gains, kp = ki = 1.5, k1 = 0.6, k2 = 0.03, with the baselines' of
+    /// METHOD.md 13: Kanayama's kx = 10, ky = 64, ktheta = 16 and gamma = 0.3,
+    /// k_alpha = 0.5, h_theta = 1.
+    pub const PAPER: GainSet = GainSet {
+        kp: 1.5,
+        ki: 1.5,
+        k1: 0.6,
+        k2: 0.03,
+        kx: 10.0,
+        ky: 64.0,
+        ktheta: 16.0,
+        gamma: 0.3,
+        k_alpha: 0.5,
+        h_theta: 1.0,
+    };
 
-    /// The pair the chosen tracker uses.
+    /// The gains the chosen controller uses.
     pub fn select(&self, kind: ControllerKind) -> Gains {
         match kind {
             ControllerKind::Pic => Gains::Pic { kp: self.kp, ki: self.ki },
             ControllerKind::Stc => Gains::Stc { k1: self.k1, k2: self.k2 },
+            ControllerKind::Tracker => Gains::Tracker { kx: self.kx, ky: self.ky, ktheta: self.ktheta },
+            ControllerKind::Stabiliser => {
+                Gains::Stabiliser { gamma: self.gamma, k_alpha: self.k_alpha, h_theta: self.h_theta }
+            }
         }
     }
 
-    /// This set with one tracker's pair replaced.
+    /// This set with one controller's gains replaced.
     pub fn with(self, gains: Gains) -> GainSet {
         match gains {
             Gains::Pic { kp, ki } => GainSet { kp, ki, ..self },
             Gains::Stc { k1, k2 } => GainSet { k1, k2, ..self },
+            Gains::Tracker { kx, ky, ktheta } => GainSet { kx, ky, ktheta, ..self },
+            Gains::Stabiliser { gamma, k_alpha, h_theta } => GainSet { gamma, k_alpha, h_theta, ..self },
         }
     }
 }
 
-/// A tracker with its integral state: xi in command units for PIC (the disturbance
-/// estimate: xi -> d), q in the z plane for STC.
+/// A controller with its integral state: xi in command units for PIC (the disturbance
+/// estimate: xi -> d), q in the z plane for STC, none (zero) for the baselines.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Controller {
     gains: Gains,
@@ -120,7 +182,8 @@ impl Controller {
         self.state
     }
 
-    /// Commands from the sample and the current state.
+    /// Commands from the sample and the current state; `vp` is the controlled point of
+    /// PIC and STC (the baselines steer the axle centre).
     pub fn output(&self, vp: &VirtualPoint, s: &Sample) -> Command {
         match self.gains {
             Gains::Pic { kp, .. } => {
@@ -132,6 +195,8 @@ impl Controller {
                 let nu = Vec2::new(twist(s.e.x, self.state.x), twist(s.e.y, self.state.y));
                 vp.inverse(s.theta, s.z_d_dot + nu)
             }
+            Gains::Tracker { kx, ky, ktheta } => baseline::track(s, kx, ky, ktheta),
+            Gains::Stabiliser { gamma, k_alpha, h_theta } => baseline::stabilise(s, gamma, k_alpha, h_theta),
         }
     }
 
@@ -145,6 +210,7 @@ impl Controller {
             Gains::Stc { k2, .. } => {
                 self.state = self.state - Vec2::new(sign(s.e.x), sign(s.e.y)) * (h * k2);
             }
+            Gains::Tracker { .. } | Gains::Stabiliser { .. } => {}
         }
     }
 }
@@ -154,10 +220,14 @@ mod tests {
     use super::*;
     use crate::geometry::Direction;
 
+    fn sample(theta: f64) -> Sample {
+        Sample { theta, e: Vec2::ZERO, z_d_dot: Vec2::ZERO, heading: 0.0, turn_rate: 0.0 }
+    }
+
     #[test]
     fn output_does_not_change_state_and_advance_does() {
         let vp = VirtualPoint { l: 0.1, direction: Direction::Forward };
-        let s = Sample { theta: 0.3, e: Vec2::new(0.02, -0.01), z_d_dot: Vec2::new(0.1, 0.0) };
+        let s = Sample { e: Vec2::new(0.02, -0.01), z_d_dot: Vec2::new(0.1, 0.0), ..sample(0.3) };
         for gains in [Gains::PAPER_PIC, Gains::PAPER_STC] {
             let mut c = Controller::new(gains);
             let w0 = c.output(&vp, &s);
@@ -170,7 +240,7 @@ mod tests {
     #[test]
     fn stc_zero_error_gives_feedforward() {
         let vp = VirtualPoint { l: 0.1, direction: Direction::Backward };
-        let s = Sample { theta: 1.0, e: Vec2::ZERO, z_d_dot: Vec2::new(0.2, -0.1) };
+        let s = Sample { z_d_dot: Vec2::new(0.2, -0.1), ..sample(1.0) };
         let mut c = Controller::new(Gains::PAPER_STC);
         c.advance(&vp, &s, 0.01);
         assert_eq!(c.state(), Vec2::ZERO, "sign(0) = 0 leaves q unchanged");

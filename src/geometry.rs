@@ -128,6 +128,14 @@ impl Direction {
             Direction::Backward => -1.0,
         }
     }
+
+    /// The heading that travels along `travel` in this direction.
+    pub fn heading_along(self, travel: Vec2) -> f64 {
+        match self {
+            Direction::Forward => travel.angle(),
+            Direction::Backward => travel.angle() + PI,
+        }
+    }
 }
 
 #[cfg(test)]

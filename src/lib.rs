@@ -11,7 +11,9 @@
 
 #![forbid(unsafe_code)]
 
+pub mod baseline;
 pub mod codes;
+pub mod comparison;
 pub mod controller;
 pub mod error;
 pub mod geometry;

@@ -2,7 +2,7 @@
 
 use crate::controller::Gains;
 use crate::geometry::{Pose, Vec2};
-use crate::planner::{PlannerKind, Target};
+use crate::planner::{Assessed, PlannerKind, Target};
 use crate::plant::{Disturbance, Unicycle};
 use crate::sim::{Push, Scenario};
 
@@ -107,7 +107,6 @@ pub fn results_runs() -> Vec<(String, Vec<(&'static str, Scenario)>)> {
 
 /// The README's results table (Markdown), from fresh runs of `results_runs`.
 pub fn results_table() -> Result<String, crate::Error> {
-    use crate::codes::Enumeration;
     let mut table = String::from(
         "| scenario | controller | position error | heading error | MSE | max abs(e) | path |\n|---|---|---|---|---|---|---|\n",
     );
@@ -116,20 +115,13 @@ pub fn results_table() -> Result<String, crate::Error> {
             runs.iter().map(|(_, s)| crate::simulate(s).map(|o| o.summary)).collect::<Result<Vec<_>, _>>()?;
         let join = |f: &dyn Fn(&crate::sim::Summary) -> String| summaries.iter().map(f).collect::<Vec<_>>().join(" / ");
         let controllers = runs.iter().map(|(c, _)| *c).collect::<Vec<_>>().join(" / ");
-        let path = &summaries[0].path;
-        let phi = path.spec.phi.map(|p| format!(" {:.0} deg", p.to_degrees())).unwrap_or_default();
-        let frame = match path.spec.frame {
-            0.0 => String::new(),
-            alpha => format!(" in the {:.0} deg frame", alpha.to_degrees()),
-        };
+        let path = summaries[0].path.as_ref().map_or_else(|| "none".to_string(), Assessed::describe);
         table += &format!(
-            "| {label} | {controllers} | {} m | {} deg | {} cm2 | {} cm | {}{phi}{frame}, {} |\n",
+            "| {label} | {controllers} | {} m | {} deg | {} cm2 | {} cm | {path} |\n",
             join(&|s| format!("{:.1e}", s.end.position)),
             join(&|s| format!("{:+.3}", s.end.heading.to_degrees())),
             join(&|s| format!("{:.3}", s.mse * 1e4)),
             join(&|s| format!("{:.2}", s.max_error * 1e2)),
-            path.spec.family.label(),
-            path.spec.pass.label(),
         );
     }
     Ok(table)

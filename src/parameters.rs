@@ -286,12 +286,18 @@ macro_rules! parameters {
 parameters! {
     /// PoseRegulator's parameters, in the FMU's order.
     REGULATOR: Config {
-        Controller "controller": choice(ControllerKind) = controller, "Tracker";
+        Controller "controller": choice(ControllerKind) = controller, "Controller";
         Planner "planner": choice(PlannerKind) = planner.kind, "Planner";
         Kp "kp": real("1/s", GAIN) = gains.kp, "PIC proportional gain";
         Ki "ki": real("1/s2", GAIN) = gains.ki, "PIC integral gain";
         K1 "k1": real("", GAIN) = gains.k1, "STC gain k1 (m^1/2/s)";
         K2 "k2": real("", GAIN) = gains.k2, "STC gain k2 (m/s2)";
+        Kx "kx": real("1/s", GAIN) = gains.kx, "Tracker gain K_x (Kanayama)";
+        Ky "ky": real("1/m2", GAIN) = gains.ky, "Tracker gain K_y (Kanayama)";
+        Ktheta "ktheta": real("1/m", GAIN) = gains.ktheta, "Tracker gain K_theta (Kanayama)";
+        Gamma "gamma": real("1/s", GAIN) = gains.gamma, "Stabiliser gain gamma (Aicardi)";
+        KAlpha "k_alpha": real("1/s", GAIN) = gains.k_alpha, "Stabiliser gain k on alpha (Aicardi)";
+        HTheta "h_theta": real("1", GAIN) = gains.h_theta, "Stabiliser weight h of the goal-heading error (Aicardi)";
         L "l": real("m", OFFSET) = l, "Distance of the virtual point from the axle";
         Tau "tau": real("s", ARRIVAL) = tau, "Arrival time after the start time";
         XGoal "x_goal": real("m", POSITION) = goal.x, "Goal x";
@@ -395,7 +401,10 @@ mod tests {
 
     #[test]
     fn descriptions_state_choices_and_open_bounds() {
-        assert_eq!(Parameter::Controller.description(), "Tracker: 1 PIC, 2 STC");
+        assert_eq!(
+            Parameter::Controller.description(),
+            "Controller: 1 PIC, 2 STC, 3 Kanayama tracker (baseline), 4 Aicardi stabiliser (baseline)"
+        );
         assert_eq!(Parameter::TimeLaw.description(), "Time law of the reference: 0 quintic, 1 linear");
         assert_eq!(Parameter::Theta.admitted(), "a number in [-1e6, 1e6] deg");
         assert_eq!(Parameter::L.description(), "Distance of the virtual point from the axle");
@@ -422,8 +431,12 @@ mod tests {
         let controller = &REGULATOR[0];
         controller.set_code(&mut config, 2).unwrap();
         assert_eq!(config.controller, ControllerKind::Stc);
-        let e = controller.set_code(&mut config, 3).unwrap_err();
-        assert_eq!(e.to_string(), "invalid option controller = 3: allowed are 1 PIC, 2 STC");
+        let e = controller.set_code(&mut config, 5).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "invalid option controller = 5: allowed are 1 PIC, 2 STC, 3 Kanayama tracker (baseline), 4 Aicardi \
+             stabiliser (baseline)"
+        );
         config.l = f64::NAN;
         assert!(matches!(validate(REGULATOR, &config), Err(Error::InvalidParameter { parameter: Parameter::L, .. })));
     }

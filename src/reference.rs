@@ -1,9 +1,10 @@
 //! The reference z_d(t) and its exact derivative (METHOD.md section 5): the controlled
 //! point's own path, z_d = z_f + P(s((t - t0)/tau)) (the paper's planner), or the
 //! heading-exact reference z_d = p_f + P + l T of a path P of the axle centre
-//! (METHOD.md section 11).
+//! (METHOD.md section 11), or the axle path z_d = p_f + P of the tracker's reference
+//! robot (METHOD.md 13).
 
-use crate::geometry::{n, Vec2};
+use crate::geometry::{n, Direction, Vec2};
 use crate::ode::rk4_from;
 use crate::peak::peak;
 use crate::planner::path::Curve;
@@ -42,6 +43,9 @@ pub enum Shape {
     /// The axle centre; the controlled point at distance `l` along the direction of
     /// travel T follows z_d = P + l T, whose heading along the path is exact.
     Axle { l: f64 },
+    /// The axle centre of the tracker's reference robot, z_d = P, heading along T
+    /// (METHOD.md 13).
+    ReferenceRobot,
 }
 
 /// A planned path run in time.
@@ -52,6 +56,8 @@ pub struct Reference {
     /// position p_f for the axle.
     pub goal: Vec2,
     pub shape: Shape,
+    /// The motion direction s along the path.
+    pub direction: Direction,
     /// Start time t0 (s).
     pub t0: f64,
     /// Arrival time after t0 (s).
@@ -65,7 +71,7 @@ impl Reference {
     pub fn shaped(&self, sigma: f64) -> (Vec2, Vec2) {
         let (p, dp) = (self.curve.point(sigma), self.curve.derivative(sigma));
         match self.shape {
-            Shape::ControlledPoint => (p, dp),
+            Shape::ControlledPoint | Shape::ReferenceRobot => (p, dp),
             Shape::Axle { l } => {
                 let speed = dp.norm();
                 let along = dp * (1.0 / speed);
@@ -75,25 +81,43 @@ impl Reference {
         }
     }
 
-    /// (z_d(t), z_d'(t)); before t0 the start at rest, after t0 + tau the goal at rest.
-    pub fn at(&self, t: f64) -> (Vec2, Vec2) {
+    /// (sigma, dsigma/dt) at t: at rest at 0 before t0 and at 1 after t0 + tau.
+    fn progress(&self, t: f64) -> (f64, f64) {
         let r = (t - self.t0) / self.tau;
-        if r <= 0.0 || r >= 1.0 {
-            return (self.goal + self.shaped(if r <= 0.0 { 0.0 } else { 1.0 }).0, Vec2::ZERO);
+        match r {
+            _ if r <= 0.0 => (0.0, 0.0),
+            _ if r >= 1.0 => (1.0, 0.0),
+            _ => {
+                let (sigma, rate) = self.law.eval(r);
+                (sigma, rate / self.tau)
+            }
         }
-        let (sigma, rate) = self.law.eval(r);
-        let (z, dz) = self.shaped(sigma);
-        (self.goal + z, dz * (rate / self.tau))
     }
 
-    /// The peak |v| and |omega| of the nominal motion: for the axle shape the exact
+    /// (z_d(t), z_d'(t)); before t0 the start at rest, after t0 + tau the goal at rest.
+    pub fn at(&self, t: f64) -> (Vec2, Vec2) {
+        let (sigma, rate) = self.progress(t);
+        let (z, dz) = self.shaped(sigma);
+        (self.goal + z, dz * rate)
+    }
+
+    /// (theta_r(t), omega_r(t)): the heading of travel along the curve P in the motion
+    /// direction (the angle of T, + pi backward) and its rate kappa |P'| sigma'; the
+    /// heading of the reference robot, and of the heading-exact solution (METHOD.md 11, 13).
+    pub fn heading(&self, t: f64) -> (f64, f64) {
+        let (sigma, rate) = self.progress(t);
+        let dp = self.curve.derivative(sigma);
+        (self.direction.heading_along(dp), self.curve.curvature(sigma) * dp.norm() * rate)
+    }
+
+    /// The peak |v| and |omega| of the nominal motion: for the axle shapes the exact
     /// solution (v = |P'| sigma', omega = kappa v: steps / 4 samples refined around their
     /// local maxima), for the controlled point the zero dynamics from heading `theta0` (RK4,
     /// `steps` steps). Both scale with 1 / tau.
     pub fn peaks(&self, vp: &VirtualPoint, theta0: f64, steps: usize) -> (f64, f64) {
         let (mut v_peak, mut omega_peak) = (0.0f64, 0.0f64);
         match self.shape {
-            Shape::Axle { .. } => {
+            Shape::Axle { .. } | Shape::ReferenceRobot => {
                 // closed forms of the time fraction r, sampled and refined (`peak`)
                 let v = |r: f64| {
                     let (sigma, rate) = self.law.eval(r);
@@ -162,7 +186,15 @@ mod tests {
     fn derivative_matches_difference_quotient() {
         let curve = Curve::new(crate::planner::path::Family::Cy, Vec2::new(3.0, 2.0), 0.5, 0.3, 0.4).unwrap();
         for (law, shape) in [(TimeLaw::Quintic, Shape::ControlledPoint), (TimeLaw::Linear, Shape::Axle { l: 0.1 })] {
-            let r = Reference { curve, goal: Vec2::new(1.0, -1.0), shape, t0: 2.0, tau: 30.0, law };
+            let r = Reference {
+                curve,
+                goal: Vec2::new(1.0, -1.0),
+                shape,
+                direction: Direction::Forward,
+                t0: 2.0,
+                tau: 30.0,
+                law,
+            };
             for t in [3.0, 10.0, 25.0, 31.5] {
                 let h = 1e-6;
                 let fd = (r.at(t + h).0 - r.at(t - h).0) * (0.5 / h);

@@ -1,11 +1,13 @@
 //! The pose regulator: a plan made once, then a tracker driving the controlled point
-//! along it. The FMU and the native simulator both run exactly this.
+//! along it (or a baseline of METHOD.md 13: the tracker's reference robot along it, or
+//! the stabiliser, which plans nothing). The FMU and the native simulator both run
+//! exactly this.
 
 use crate::controller::{Controller, ControllerKind, GainSet, Gains, Sample};
 use crate::error::Error;
-use crate::geometry::{Pose, Vec2};
-use crate::parameters::{validate, REGULATOR};
-use crate::planner::{Assessed, Options, Plan, PlannerKind, Target};
+use crate::geometry::{Direction, Pose, Vec2};
+use crate::parameters::{validate, Parameter, MEASURED_POSE, REGULATOR};
+use crate::planner::{plan, Assessed, Options, Plan, PlannerKind, Target};
 use crate::plant::Command;
 use crate::reference::Reference;
 use crate::virtual_point::VirtualPoint;
@@ -16,7 +18,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Config {
     pub controller: ControllerKind,
-    /// All four gains; the chosen controller uses its pair.
+    /// Every controller's gains; the chosen one uses its own.
     pub gains: GainSet,
     /// l: distance of the controlled point from the axle (m).
     pub l: f64,
@@ -45,7 +47,7 @@ impl Config {
         self.gains.select(self.controller)
     }
 
-    /// Chooses the controller of `gains` and sets its pair.
+    /// Chooses the controller of `gains` and sets them.
     pub fn set_gains(&mut self, gains: Gains) {
         self.controller = gains.kind();
         self.gains = self.gains.with(gains);
@@ -54,6 +56,13 @@ impl Config {
     /// Checks every parameter against its rule.
     pub fn validate(&self) -> Result<(), Error> {
         validate(REGULATOR, self)
+    }
+
+    /// Checks the parameters, a start pose and a start time t0 (s).
+    pub fn validate_start(&self, start: &Pose, t0: f64) -> Result<(), Error> {
+        validate(MEASURED_POSE, start)?;
+        self.validate()?;
+        Parameter::StartTime.check(t0).map(|_| ())
     }
 }
 
@@ -75,40 +84,77 @@ pub struct Tracking {
     pub clipped: bool,
 }
 
-/// A planned regulator with its tracker state.
+/// What the controller steers by.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+enum Guide {
+    /// The planned reference and the candidate it runs.
+    Path { reference: Reference, path: Assessed },
+    /// The goal pose itself: the stabiliser plans nothing.
+    Goal(Pose),
+}
+
+/// A regulator with its plan (if its controller follows one) and its controller state.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Regulator {
-    reference: Reference,
-    /// The chosen candidate.
-    path: Assessed,
+    guide: Guide,
     point: VirtualPoint,
     controller: Controller,
     target: Target,
 }
 
 impl Regulator {
-    /// The tracker for `plan`, which `planner::plan` made with the same `config`.
+    /// The regulator for `plan`, which `planner::plan` made with the same `config`; the
+    /// stabiliser ignores it (`Regulator::start` makes none for it).
     pub fn new(config: &Config, plan: &Plan) -> Regulator {
+        Regulator::build(config, Some(plan))
+    }
+
+    /// Plans from `start` at `t0` when the controller follows a path, and builds the
+    /// regulator; the plan, when one was made.
+    pub fn start(config: &Config, start: Pose, t0: f64) -> Result<(Regulator, Option<Plan>), Error> {
+        if !config.controller.plans() {
+            config.validate_start(&start, t0)?;
+            return Ok((Regulator::build(config, None), None));
+        }
+        let plan = plan(start, config, t0)?;
+        Ok((Regulator::new(config, &plan), Some(plan)))
+    }
+
+    fn build(config: &Config, plan: Option<&Plan>) -> Regulator {
+        let plan = plan.filter(|_| config.controller.plans());
         Regulator {
-            reference: plan.reference,
-            path: plan.chosen,
-            point: VirtualPoint { l: config.l, direction: plan.chosen.spec.pass },
+            guide: plan.map_or(Guide::Goal(config.goal), |p| Guide::Path { reference: p.reference, path: p.chosen }),
+            point: VirtualPoint { l: config.l, direction: plan.map_or(Direction::Forward, |p| p.chosen.spec.pass) },
             controller: Controller::new(config.tracker_gains()),
-            // the heading-exact reference puts the axle centre on the goal
-            target: match config.planner.kind {
-                PlannerKind::Paper => config.planner.target,
-                PlannerKind::HeadingExact => Target::Axle,
+            // the heading-exact reference and the baselines put the axle centre on the goal
+            target: match (config.planner.kind, config.controller.steers_virtual_point()) {
+                (PlannerKind::Paper, true) => config.planner.target,
+                _ => Target::Axle,
             },
         }
     }
 
+    /// The tracking quantities at `t`: for PIC and STC of the controlled point and
+    /// z_d, for the tracker of the axle centre and the reference robot's, for the
+    /// stabiliser of the axle centre and the goal (whose distance, part of its law, is
+    /// never clipped).
     pub fn track(&self, t: f64, pose: &Pose) -> Tracking {
-        let z = self.point.point(pose);
-        let (z_d, z_d_dot) = self.reference.at(t);
+        let (z, z_d, z_d_dot, (heading, turn_rate)) = match &self.guide {
+            Guide::Path { reference, .. } => {
+                let z = match self.controller.gains().kind().steers_virtual_point() {
+                    true => self.point.point(pose),
+                    false => pose.position(),
+                };
+                let (z_d, z_d_dot) = reference.at(t);
+                (z, z_d, z_d_dot, reference.heading(t))
+            }
+            Guide::Goal(goal) => (pose.position(), goal.position(), Vec2::ZERO, (goal.theta, 0.0)),
+        };
         let (e, distance) = (z - z_d, (z - z_d).norm());
-        let clipped = distance > MAX_CORRECTION;
+        let clipped = distance > MAX_CORRECTION && matches!(self.guide, Guide::Path { .. });
         let e = if clipped { e * (MAX_CORRECTION / distance) } else { e };
-        Tracking { z, z_d, sample: Sample { theta: pose.theta, e, z_d_dot }, clipped }
+        let sample = Sample { theta: pose.theta, e, z_d_dot, heading, turn_rate };
+        Tracking { z, z_d, sample, clipped }
     }
 
     /// Commands for the tracking state; does not change the regulator.
@@ -116,7 +162,7 @@ impl Regulator {
         self.controller.output(&self.point, &tracking.sample)
     }
 
-    /// Advances the tracker over a step of `h` seconds that starts at `tracking`; the
+    /// Advances the controller over a step of `h` seconds that starts at `tracking`; the
     /// integral states hold while the error is clipped.
     pub fn advance(&mut self, tracking: &Tracking, h: f64) {
         if !tracking.clipped {
@@ -124,12 +170,18 @@ impl Regulator {
         }
     }
 
-    /// The chosen path.
-    pub fn path(&self) -> &Assessed {
-        &self.path
+    /// The chosen path; `None` for the stabiliser.
+    pub fn path(&self) -> Option<&Assessed> {
+        match &self.guide {
+            Guide::Path { path, .. } => Some(path),
+            Guide::Goal(_) => None,
+        }
     }
-    pub fn reference(&self) -> &Reference {
-        &self.reference
+    pub fn reference(&self) -> Option<&Reference> {
+        match &self.guide {
+            Guide::Path { reference, .. } => Some(reference),
+            Guide::Goal(_) => None,
+        }
     }
     pub fn controller(&self) -> &Controller {
         &self.controller

@@ -6,7 +6,7 @@ use crate::error::Error;
 use crate::geometry::{wrap, Pose, Vec2};
 use crate::paper;
 use crate::parameters::{validate, PUSH, RUN};
-use crate::planner::{plan, Assessed, Plan};
+use crate::planner::{Assessed, Plan};
 use crate::plant::{Command, Unicycle};
 use crate::regulator::{Config, Regulator};
 use serde::{Deserialize, Serialize};
@@ -87,17 +87,19 @@ pub struct Summary {
     pub end: PoseErrors,
     /// At the sample nearest t0 + tau.
     pub at_tau: PoseErrors,
-    /// Mean of |e|^2 over the samples in [t0, t0 + tau] (m^2).
+    /// Mean of |e|^2 over the samples in [t0, t0 + tau] (m^2); for the stabiliser, which
+    /// tracks nothing, of the distance to the goal.
     pub mse: f64,
     /// Largest |e| over the run (m).
     pub max_error: f64,
-    /// The chosen path.
-    pub path: Assessed,
+    /// The chosen path; `None` for the stabiliser.
+    pub path: Option<Assessed>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Outcome {
-    pub plan: Plan,
+    /// `None` for the stabiliser, which plans nothing.
+    pub plan: Option<Plan>,
     pub trajectory: Vec<Record>,
     pub summary: Summary,
 }
@@ -122,11 +124,11 @@ impl Scenario {
     }
 }
 
-/// Runs the scenario: plans at t0 from the start pose, then closes the loop.
+/// Runs the scenario: plans at t0 from the start pose (unless the controller needs no
+/// plan), then closes the loop.
 pub fn simulate(scenario: &Scenario) -> Result<Outcome, Error> {
     let steps = scenario.validate()?;
-    let plan = plan(scenario.start, &scenario.config, scenario.start_time)?;
-    let mut regulator = Regulator::new(&scenario.config, &plan);
+    let (mut regulator, plan) = Regulator::start(&scenario.config, scenario.start, scenario.start_time)?;
     let h = scenario.step_size;
     let mut pose = scenario.start;
     let mut trajectory = Vec::with_capacity(steps + 1);
@@ -164,6 +166,6 @@ fn summarize(scenario: &Scenario, regulator: &Regulator, trajectory: &[Record]) 
         at_tau: errors(at_tau),
         mse: during.iter().sum::<f64>() / during.len() as f64,
         max_error: trajectory.iter().map(|r| r.e.norm()).fold(0.0, f64::max),
-        path: *regulator.path(),
+        path: regulator.path().copied(),
     }
 }

@@ -201,13 +201,11 @@ impl Ending {
 pub fn measure(case: &Case) -> Result<Ending, String> {
     let outcome = simulate(&case.scenario()).map_err(|e| e.to_string())?;
     let s = outcome.summary;
-    let spec = s.path.spec;
-    Ok(Ending {
-        heading: s.end.heading.abs(),
-        axle: s.end.axle,
-        mse: s.mse,
-        path: format!("{} {:.0} deg {}", spec.family.label(), spec.frame.to_degrees(), spec.pass.label()),
-    })
+    let path = s.path.map_or_else(
+        || "none".to_string(),
+        |p| format!("{} {:.0} deg {}", p.spec.family.label(), p.spec.frame.to_degrees(), p.spec.pass.label()),
+    );
+    Ok(Ending { heading: s.end.heading.abs(), axle: s.end.axle, mse: s.mse, path })
 }
 
 /// The `p`-quantile (nearest rank) of sorted values.

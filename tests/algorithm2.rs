@@ -44,6 +44,7 @@ fn check(start: Pose, theta_f: f64, target: Target) -> Result<(usize, usize, f64
             curve: c.curve,
             goal: point_goal(&goal, L, pass, target),
             shape: Shape::ControlledPoint,
+            direction: pass,
             t0: 0.0,
             tau: 30.0,
             law: TimeLaw::Quintic,

@@ -15,9 +15,9 @@ fn run(label: &str, s: &Scenario) -> Summary {
         m.end.axle,
         m.end.heading.to_degrees(),
         m.mse * 1e4,
-        m.path.spec.family.label(),
-        m.path.spec.phi.map(f64::to_degrees),
-        m.path.spec.pass
+        m.path.unwrap().spec.family.label(),
+        m.path.unwrap().spec.phi.map(f64::to_degrees),
+        m.path.unwrap().spec.pass
     );
     m
 }
@@ -30,8 +30,13 @@ fn same_start_four_goals_meets_the_papers_limits() {
             assert!(m.end.position < 0.01, "position error {}", m.end.position);
             assert!(m.mse < 10e-4, "MSE {} m^2", m.mse);
             assert!(m.end.heading.to_degrees().abs() < 5.0, "heading error {}", m.end.heading.to_degrees());
-            assert!(m.path.spec.family.is_cubic(), "cubic expected, got {:?}", m.path.spec.family);
-            assert_eq!(m.path.spec.pass == Direction::Backward, goal == 0.0, "goal {goal}: {:?}", m.path.spec.pass);
+            assert!(m.path.unwrap().spec.family.is_cubic(), "cubic expected, got {:?}", m.path.unwrap().spec.family);
+            assert_eq!(
+                m.path.unwrap().spec.pass == Direction::Backward,
+                goal == 0.0,
+                "goal {goal}: {:?}",
+                m.path.unwrap().spec.pass
+            );
         }
     }
 }
@@ -121,7 +126,7 @@ fn the_readme_numbers_hold() {
         .iter()
         .map(|(label, s)| {
             let m = run(label, s);
-            let spec = m.path.spec;
+            let spec = m.path.unwrap().spec;
             println!(
                 "pin: ({:.5e}, {:.5}, {:.5e}, {:.5e}, {:?}, {:?}, {:?}),",
                 m.end.position,
@@ -154,7 +159,7 @@ fn the_readme_numbers_hold() {
             "{label}: max |e| {:.4} cm, pinned {max_error}",
             m.max_error * 1e2
         );
-        let spec = m.path.spec;
+        let spec = m.path.unwrap().spec;
         assert_eq!(
             (spec.family, spec.phi.map(|p| p.to_degrees().round() as i32), spec.pass),
             (family, phi, direction),

@@ -7,7 +7,7 @@ use posereg::codes::Enumeration;
 use posereg::parameters::{self, Kind, Param, Parameter, PLANT, REGULATOR, RUN, START_POSE};
 use posereg::planner::{Candidate, Verdict};
 use posereg::sim::Outcome;
-use posereg::{plan, simulate, suite, Plan, Push, Scenario, Vec2};
+use posereg::{simulate, suite, Plan, Push, Regulator, Scenario, Vec2};
 use serde_json::{json, Value};
 use std::process::ExitCode;
 
@@ -258,7 +258,9 @@ fn execute(args: &[String]) -> Result<Value, String> {
     let (command, scenario, csv) = parse(args)?;
     match command.as_str() {
         "plan" => {
-            let plan = plan(scenario.start, &scenario.config, scenario.start_time).map_err(|e| e.to_string())?;
+            let (_, plan) =
+                Regulator::start(&scenario.config, scenario.start, scenario.start_time).map_err(|e| e.to_string())?;
+            let plan = plan.ok_or("the stabiliser (controller 4) plans nothing: there is no path to print")?;
             Ok(plan_json(&plan))
         }
         "simulate" => {
@@ -268,7 +270,7 @@ fn execute(args: &[String]) -> Result<Value, String> {
             }
             let last = outcome.trajectory.last().ok_or("the run has no samples")?;
             Ok(json!({"summary": outcome.summary, "final_time": last.t, "final_pose": last.pose,
-                      "plan": chosen_json(&outcome.plan)}))
+                      "plan": outcome.plan.as_ref().map(chosen_json)}))
         }
         "parameters" => Ok(parameters_json()),
         _ => Err(usage()),

@@ -5,10 +5,9 @@
 
 pub mod path;
 
+use crate::codes::Enumeration;
 use crate::error::Error;
 use crate::geometry::{line_angle, u, wrap, Direction, Pose, Vec2};
-use crate::parameters::Parameter;
-use crate::parameters::{validate, MEASURED_POSE};
 use crate::reference::{Reference, Shape, TimeLaw};
 use crate::regulator::Config;
 use crate::virtual_point::VirtualPoint;
@@ -141,6 +140,18 @@ impl Assessed {
     pub fn start_angle(&self) -> f64 {
         self.spec.phi.map_or_else(|| self.curve.start_angle(), |phi| (phi + self.spec.frame).rem_euclid(PI))
     }
+
+    /// "C_y 70 deg in the 75 deg frame, backward": the family, the cubic's start angle,
+    /// the frame's turn (unless the paper's) and the direction.
+    pub fn describe(&self) -> String {
+        let spec = &self.spec;
+        let phi = spec.phi.map(|p| format!(" {:.0} deg", p.to_degrees())).unwrap_or_default();
+        let frame = match spec.frame {
+            0.0 => String::new(),
+            alpha => format!(" in the {:.0} deg frame", alpha.to_degrees()),
+        };
+        format!("{}{phi}{frame}, {}", spec.family.label(), spec.pass.label())
+    }
 }
 
 /// One candidate as the planner saw it.
@@ -242,14 +253,6 @@ pub fn point_goal(goal: &Pose, l: f64, direction: Direction, target: Target) -> 
     }
 }
 
-/// The heading that travels along `travel` in direction s.
-fn heading_along(travel: Vec2, direction: Direction) -> f64 {
-    match direction {
-        Direction::Forward => travel.angle(),
-        Direction::Backward => travel.angle() + PI,
-    }
-}
-
 /// What one planning run needs of its inputs.
 struct Task<'a> {
     start: Pose,
@@ -263,13 +266,21 @@ impl Task<'_> {
         &self.config.planner
     }
 
+    /// Whether the paper's planner shapes the path of the virtual point (PIC, STC); for
+    /// the baselines both planners shape the axle centre's, which the tracker's
+    /// reference robot follows.
+    fn shapes_virtual_point(&self) -> bool {
+        self.config.controller.steers_virtual_point()
+    }
+
     fn reference(&self, curve: Curve, pass: Direction) -> Reference {
         let (goal, l, options) = (&self.config.goal, self.config.l, self.options());
-        let (goal, shape) = match options.kind {
-            PlannerKind::Paper => (point_goal(goal, l, pass, options.target), Shape::ControlledPoint),
-            PlannerKind::HeadingExact => (goal.position(), Shape::Axle { l }),
+        let (goal, shape) = match (options.kind, self.shapes_virtual_point()) {
+            (_, false) => (goal.position(), Shape::ReferenceRobot),
+            (PlannerKind::Paper, true) => (point_goal(goal, l, pass, options.target), Shape::ControlledPoint),
+            (PlannerKind::HeadingExact, true) => (goal.position(), Shape::Axle { l }),
         };
-        Reference { curve, goal, shape, t0: self.t0, tau: self.config.tau, law: options.time_law }
+        Reference { curve, goal, shape, direction: pass, t0: self.t0, tau: self.config.tau, law: options.time_law }
     }
 
     /// Evaluates one candidate whose shaped point starts at `rel` from its goal.
@@ -287,7 +298,7 @@ impl Task<'_> {
         let length = curve.length();
         let slope_error = line_angle(curve.derivative(1.0 - options.lookahead), u(theta_f));
         let exact = options.kind == PlannerKind::HeadingExact;
-        let mismatch = exact.then(|| wrap(heading_along(curve.derivative(0.0), spec.pass) - self.start.theta).abs());
+        let mismatch = exact.then(|| wrap(spec.pass.heading_along(curve.derivative(0.0)) - self.start.theta).abs());
         let bends = exact.then(|| curve.bends());
         let bent = config.l * bends.map_or(0.0, |b| b.peak_curvature);
         let cost = match mismatch {
@@ -346,10 +357,10 @@ impl Task<'_> {
         };
         for &pass in passes {
             let rel = match options.kind {
-                PlannerKind::Paper => {
+                PlannerKind::Paper if self.shapes_virtual_point() => {
                     VirtualPoint { l, direction: pass }.point(&start) - point_goal(&goal, l, pass, options.target)
                 }
-                PlannerKind::HeadingExact => start.position() - goal.position(),
+                _ => start.position() - goal.position(),
             };
             *closest = closest.min(rel.norm());
             if rel.norm() < ON_GOAL {
@@ -378,9 +389,7 @@ impl Task<'_> {
 /// `t0`. The paper's planner tries its own frame first and turned frames only when
 /// nothing there is admissible; the heading-exact planner always uses all six.
 pub fn plan(start: Pose, config: &Config, t0: f64) -> Result<Plan, Error> {
-    validate(MEASURED_POSE, &start)?;
-    config.validate()?;
-    Parameter::StartTime.check(t0)?;
+    config.validate_start(&start, t0)?;
     let options = &config.planner;
     let limited = limit(options.v_max).is_some() || limit(options.omega_max).is_some();
     let task = Task { start, config, t0, limited };

@@ -14,7 +14,7 @@ use posereg::codes::describe;
 use posereg::geometry::wrap;
 use posereg::parameters::{MEASURED_POSE, REGULATOR};
 use posereg::regulator::{Tracking, MAX_CORRECTION};
-use posereg::{paper, plan, Command, Config, Direction, Enumeration, Family, Pose, Regulator};
+use posereg::{paper, Assessed, Command, Config, Direction, Enumeration, Family, Pose, Regulator};
 use posereg_fmi::{variables, Causality, UNITS};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -96,26 +96,29 @@ impl fmt::Display for Problem {
 
 impl PoseRegulator {
     fn plan(&self, start_time: f64) -> Result<Regulator, Problem> {
-        let plan = plan(self.pose, &self.config, start_time).map_err(Problem::Planning)?;
-        Ok(Regulator::new(&self.config, &plan))
+        let (regulator, _) = Regulator::start(&self.config, self.pose, start_time).map_err(Problem::Planning)?;
+        Ok(regulator)
     }
 
     /// Plans from the current pose and logs the plan and why it was made.
     fn replan(&mut self, why: &str, log: &mut Log) -> Result<(), Problem> {
         let regulator = self.plan(self.start_time)?;
-        let path = regulator.path();
-        log.event(format_args!(
-            "planned {why} from ({}, {}, {} rad), t0 = {} s: {} path, phi = {:.1} deg, {:?}, {:.3} m, arrival at {} s",
-            self.pose.x,
-            self.pose.y,
-            self.pose.theta,
-            self.start_time,
-            path.spec.family.label(),
-            path.start_angle().to_degrees(),
-            path.spec.pass,
-            path.length,
-            self.start_time + self.config.tau
-        ));
+        let (x, y, theta, t0) = (self.pose.x, self.pose.y, self.pose.theta, self.start_time);
+        match regulator.path() {
+            Some(path) => log.event(format_args!(
+                "planned {why} from ({x}, {y}, {theta} rad), t0 = {t0} s: {} path, phi = {:.1} deg, {:?}, {:.3} m, \
+                 arrival at {} s",
+                path.spec.family.label(),
+                path.start_angle().to_degrees(),
+                path.spec.pass,
+                path.length,
+                t0 + self.config.tau
+            )),
+            None => log.event(format_args!(
+                "started {why} from ({x}, {y}, {theta} rad), t0 = {t0} s: the stabiliser steers to the goal \
+                 without a plan"
+            )),
+        }
         self.planned = Some(Planned { regulator, from: self.pose });
         Ok(())
     }
@@ -127,11 +130,11 @@ impl PoseRegulator {
             command: regulator.command(&tracking),
             tracking: Some(tracking),
             theta_error: wrap(self.pose.theta - self.config.goal.theta),
-            direction: path.spec.pass.code(),
-            family: path.spec.family.code(),
-            phi: path.start_angle(),
-            frame_angle: path.spec.frame,
-            path_length: path.length,
+            direction: path.map_or(0, |p| p.spec.pass.code()),
+            family: path.map_or(0, |p| p.spec.family.code()),
+            phi: path.map_or(0.0, Assessed::start_angle),
+            frame_angle: path.map_or(0.0, |p| p.spec.frame),
+            path_length: path.map_or(0.0, |p| p.length),
         }
     }
 
@@ -152,7 +155,8 @@ impl Model for PoseRegulator {
     type Error = Problem;
     const NAME: &'static str = "PoseRegulator";
     const DESCRIPTION: &'static str = "Pose regulation in a chosen time (Becerra, Colunga, Romero 2018): \
-        offline parabolic/cubic path planner and PIC or super-twisting tracking of a virtual point";
+        offline parabolic/cubic path planner and PIC or super-twisting tracking of a virtual point, with two \
+        baselines for comparison (a Kanayama reference-robot tracker and an Aicardi polar stabiliser)";
     const DEFAULT_EXPERIMENT: Experiment = Experiment { start_time: 0.0, stop_time: 32.0, step_size: 0.01 };
     const UNITS: &'static [fmi2_export::UnitSpec] = UNITS;
     const ABOUT: fmi2_export::About = posereg_fmi::ABOUT;
@@ -167,30 +171,38 @@ impl Model for PoseRegulator {
             V::output("omega", "Angular velocity command")
                 .real_output("rad/s", |m: &Self| m.out.command.omega)
                 .feedthrough(),
-            V::output("x_ref", "Reference z_d, x").real_output("m", |m: &Self| m.position(|t| t.z_d.x, |p| p.x)),
-            V::output("y_ref", "Reference z_d, y").real_output("m", |m: &Self| m.position(|t| t.z_d.y, |p| p.y)),
-            V::output("z1", "Controlled point z, x")
+            V::output("x_ref", "Reference z_d, x (3: the reference robot's axle; 4: the goal)")
+                .real_output("m", |m: &Self| m.position(|t| t.z_d.x, |p| p.x)),
+            V::output("y_ref", "Reference z_d, y (3: the reference robot's axle; 4: the goal)")
+                .real_output("m", |m: &Self| m.position(|t| t.z_d.y, |p| p.y)),
+            V::output("z1", "Controlled point z, x (3, 4: the axle centre)")
                 .real_output("m", |m: &Self| m.position(|t| t.z.x, |p| p.x))
                 .feedthrough(),
-            V::output("z2", "Controlled point z, y")
+            V::output("z2", "Controlled point z, y (3, 4: the axle centre)")
                 .real_output("m", |m: &Self| m.position(|t| t.z.y, |p| p.y))
                 .feedthrough(),
-            V::output("e1", "Tracking error z - z_d, x")
+            V::output("e1", "Position error z - z_d, x, clipped to 1 m (4: axle centre - goal, not clipped)")
                 .real_output("m", |m: &Self| m.out.tracking.map_or(0.0, |t| t.sample.e.x))
                 .feedthrough(),
-            V::output("e2", "Tracking error z - z_d, y")
+            V::output("e2", "Position error z - z_d, y, clipped to 1 m (4: axle centre - goal, not clipped)")
                 .real_output("m", |m: &Self| m.out.tracking.map_or(0.0, |t| t.sample.e.y))
                 .feedthrough(),
             V::output("theta_error", "Wrapped heading error theta - theta_goal")
                 .real_output("rad", |m: &Self| m.out.theta_error)
                 .display_unit("deg")
                 .feedthrough(),
-            V::output("direction", format!("Motion direction: {}, 0 not planned yet", describe(Direction::CHOICES)))
-                .integer_output(|m: &Self| m.out.direction)
-                .discrete(),
-            V::output("family", format!("Chosen path: {}, 0 not planned yet", describe(Family::CHOICES)))
-                .integer_output(|m: &Self| m.out.family)
-                .discrete(),
+            V::output(
+                "direction",
+                format!("Motion direction: {}, 0 not planned (yet, or 4 plans nothing)", describe(Direction::CHOICES)),
+            )
+            .integer_output(|m: &Self| m.out.direction)
+            .discrete(),
+            V::output(
+                "family",
+                format!("Chosen path: {}, 0 not planned (yet, or 4 plans nothing)", describe(Family::CHOICES)),
+            )
+            .integer_output(|m: &Self| m.out.family)
+            .discrete(),
             V::output("phi", "Start tangent angle of the chosen path (world axes)")
                 .real_output("rad", |m: &Self| m.out.phi)
                 .display_unit("deg")
