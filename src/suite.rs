@@ -23,6 +23,9 @@ pub const AXLE_TARGET: f64 = 5e-3;
 pub const PAPER_L: f64 = 0.1;
 /// The planners, in the order of the runs.
 pub const PLANNERS: [PlannerKind; 2] = [PlannerKind::HeadingExact, PlannerKind::Paper];
+/// The baselines of METHOD.md 13, run after the method on every pair under the same
+/// disturbances; the tracker follows the heading-exact planner's path.
+pub const BASELINES: [ControllerKind; 2] = [ControllerKind::Tracker, ControllerKind::Stabiliser];
 
 /// SplitMix64 (Steele, Lea, Flood 2014), written out so that a seed names the same
 /// scenario on every platform and with every version of every crate.
@@ -157,14 +160,20 @@ impl Case {
         self.pair.scenario(self.planner, self.controller)
     }
 
-    /// Whether the targets apply: the heading-exact planner with the paper's l.
+    /// Whether the targets apply: the heading-exact planner with PIC or STC and the
+    /// paper's l (the baselines' figures are reported, not held to them).
     pub fn targeted(&self) -> bool {
-        self.planner == PlannerKind::HeadingExact && self.pair.l == PAPER_L
+        self.is_method() && self.planner == PlannerKind::HeadingExact && self.pair.l == PAPER_L
+    }
+
+    /// Whether it runs the paper's method (PIC or STC), not a baseline.
+    pub fn is_method(&self) -> bool {
+        self.controller.steers_virtual_point()
     }
 }
 
 /// The runs of the first `pairs` pairs, numbered: per pair, each planner of `PLANNERS`
-/// with each of its trackers.
+/// with each of its trackers, then the `BASELINES`.
 pub fn cases(pairs: usize) -> Vec<Case> {
     let mut cases = Vec::new();
     for pair in (0..pairs).map(Pair::new) {
@@ -172,6 +181,9 @@ pub fn cases(pairs: usize) -> Vec<Case> {
             for &controller in pair.controllers() {
                 cases.push(Case { run: cases.len(), pair: pair.clone(), planner, controller });
             }
+        }
+        for controller in BASELINES {
+            cases.push(Case { run: cases.len(), pair: pair.clone(), planner: PlannerKind::HeadingExact, controller });
         }
     }
     cases
@@ -260,44 +272,47 @@ impl Stats {
     }
 }
 
-/// The Markdown table: per planner, the runs with the paper's l (all, then each
-/// tracker's) and those with l varied.
+/// The Markdown table: per planner, the method's runs with the paper's l (PIC and STC
+/// together, then each) and those with l varied; then each baseline's on the same pairs.
 pub fn table(cases: &[Case], results: &[Result<Ending, String>]) -> String {
     let mut out = String::from(
-        "| planner | l | tracker | runs | within 0.5 deg and 5 mm | failed | heading error (deg): median / 95% / 99% / max \
-         | axle error (mm): median / 95% / 99% / max | MSE (cm2): median / max |\n|---|---|---|---|---|---|---|---|---|\n",
+        "| planner | l | controller | runs | within 0.5 deg and 5 mm | failed | heading error (deg): median / 95% / 99% \
+         / max | axle error (mm): median / 95% / 99% / max | MSE (cm2): median / max |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
     );
     let four = |v: [f64; 4]| v.map(|x| format!("{x:.3}")).join(" / ");
-    let pic = Some(ControllerKind::Pic);
-    let stc = Some(ControllerKind::Stc);
-    let groups = [
-        ("0.1 m", true, "both", None),
-        ("0.1 m", true, "PIC", pic),
-        ("0.1 m", true, "STC", stc),
-        ("0.05 to 0.2 m", false, "both", None),
+    let mut row = |planner: &str, paper_l: bool, label: &str, runs: &dyn Fn(&Case) -> bool, tracks: bool| {
+        let chosen = cases.iter().zip(results).filter(|(c, _)| (c.pair.l == PAPER_L) == paper_l && runs(c));
+        let s = Stats::of(chosen.map(|(_, r)| r));
+        let mse = if tracks { format!("{:.3} / {:.3}", s.mse_cm2[0], s.mse_cm2[3]) } else { "-".into() };
+        let _ = writeln!(
+            out,
+            "| {planner} | {} | {label} | {} | {} ({:.1} %) | {} | {} | {} | {mse} |",
+            if paper_l { "0.1 m" } else { "0.05 to 0.2 m" },
+            s.runs,
+            s.met,
+            100.0 * s.met as f64 / s.runs.max(1) as f64,
+            s.failed,
+            four(s.heading_deg),
+            four(s.axle_mm),
+        );
+    };
+    let groups: [(bool, &str, Option<ControllerKind>); 4] = [
+        (true, "PIC and STC", None),
+        (true, "PIC", Some(ControllerKind::Pic)),
+        (true, "STC", Some(ControllerKind::Stc)),
+        (false, "PIC and STC", None),
     ];
     for planner in PLANNERS {
-        for (l_label, paper_l, label, tracker) in groups {
-            let chosen = cases
-                .iter()
-                .zip(results)
-                .filter(|(c, _)| c.planner == planner && (c.pair.l == PAPER_L) == paper_l)
-                .filter(|(c, _)| tracker.is_none_or(|t| t == c.controller))
-                .map(|(_, r)| r);
-            let s = Stats::of(chosen);
-            let _ = writeln!(
-                out,
-                "| {} | {l_label} | {label} | {} | {} ({:.1} %) | {} | {} | {} | {:.3} / {:.3} |",
-                planner.label(),
-                s.runs,
-                s.met,
-                100.0 * s.met as f64 / s.runs.max(1) as f64,
-                s.failed,
-                four(s.heading_deg),
-                four(s.axle_mm),
-                s.mse_cm2[0],
-                s.mse_cm2[3],
-            );
+        for (paper_l, label, tracker) in groups {
+            let runs = |c: &Case| c.is_method() && c.planner == planner && tracker.is_none_or(|t| t == c.controller);
+            row(planner.label(), paper_l, label, &runs, true);
+        }
+    }
+    for baseline in BASELINES {
+        let planner = if baseline.plans() { PlannerKind::HeadingExact.label() } else { "none" };
+        for paper_l in [true, false] {
+            row(planner, paper_l, baseline.label(), &|c: &Case| c.controller == baseline, baseline.plans());
         }
     }
     out

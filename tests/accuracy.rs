@@ -1,6 +1,6 @@
 //! The accuracy suite's first 200 pairs (`cargo xtask accuracy` runs 2000) under the
 //! same pass rule: every heading-exact run with the paper's l ends within 0.5 deg and
-//! 5 mm of the goal pose, and no run of either planner fails to plan.
+//! 5 mm of the goal pose, and no run of either planner or of the baselines fails.
 
 use posereg::suite::{cases, measure, table, Stats};
 

@@ -1,5 +1,6 @@
 //! The README says what the code decides: its parameter and results tables are the
-//! generated ones (`cargo xtask results` writes them).
+//! generated ones (`cargo xtask results` writes them), its comparison table the one
+//! `cargo xtask compare` writes.
 
 #[test]
 fn the_generated_tables_are_up_to_date() {
@@ -12,4 +13,12 @@ fn the_generated_tables_are_up_to_date() {
         };
         assert_eq!(section(&readme), section(&fresh), "the README's {name} are stale: run `cargo xtask results`");
     }
+}
+
+#[test]
+fn the_comparison_table_is_current() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let fresh = posereg::comparison::table(&posereg::comparison::run_all().unwrap());
+    let expected = posereg::readme::replace(&readme, "cargo xtask compare", "comparison", &fresh).unwrap();
+    assert!(readme == expected, "the README's comparison table is stale: run `cargo xtask compare`\n{fresh}");
 }

@@ -1,5 +1,6 @@
 """Cumulative distributions of the accuracy suite's final heading and axle errors, per
-planner, log axes. Usage: python accuracy_plot.py runs.csv accuracy.png"""
+planner of the method (PIC and STC) and per baseline, log axes.
+Usage: python accuracy_plot.py runs.csv accuracy.png"""
 
 import csv
 import sys
@@ -10,7 +11,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-PLANNERS = {"1": "heading-exact planner", "0": "paper's planner"}
+TRACKERS = ("PIC", "STC")
+# (label, which rows, line style): the method's planners, then the baselines (METHOD.md 13)
+METHODS = (
+    ("heading-exact planner", lambda r: r["planner"] == "1" and r["controller"] in TRACKERS, "-"),
+    ("paper's planner", lambda r: r["planner"] == "0" and r["controller"] in TRACKERS, "-"),
+    ("Kanayama tracker (baseline)", lambda r: r["controller"].startswith("Kanayama"), "--"),
+    ("Aicardi stabiliser (baseline)", lambda r: r["controller"].startswith("Aicardi"), "--"),
+)
 
 
 def main(csv_path, png_path):
@@ -19,16 +27,17 @@ def main(csv_path, png_path):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for ax, column, scale, unit, target in ((axes[0], "heading_error_deg", 1.0, "deg", 0.5),
                                            (axes[1], "axle_error_m", 1e3, "mm", 5.0)):
-        for code, label in PLANNERS.items():
-            values = np.sort([max(float(r[column]) * scale, 1e-7) for r in rows if r["planner"] == code])
+        for label, chosen, style in METHODS:
+            values = np.sort([max(float(r[column]) * scale, 1e-7) for r in rows if chosen(r)])
             if len(values):
-                ax.step(values, np.arange(1, len(values) + 1) / len(values), where="post", label=label)
+                ax.step(values, np.arange(1, len(values) + 1) / len(values), where="post", label=label,
+                        linestyle=style)
         ax.axvline(target, color="grey", linestyle="--", linewidth=0.8, label=f"target {target} {unit}")
         ax.set_xscale("log")
         ax.set_xlabel(f"final {'heading' if unit == 'deg' else 'axle centre'} error ({unit})")
         ax.set_ylabel("fraction of runs")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(loc="lower right")
+        ax.legend(loc="lower right", fontsize="small")
     fig.suptitle(f"Accuracy suite: {len(rows)} runs")
     fig.tight_layout()
     fig.savefig(png_path, dpi=110)

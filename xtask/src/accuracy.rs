@@ -1,10 +1,11 @@
 //! `cargo xtask accuracy [--pairs N] [--check]`: the seeded suite of `posereg::suite` on
 //! every core, its table (printed and, for the full suite, written into the README with
 //! the picture in docs/, or with `--check` compared with the README's), the CSV of every
-//! run, the cumulative-distribution PNG, and a failure when the heading-exact planner
-//! misses a target.
+//! run, the cumulative-distribution PNG (the method's planners and the baselines), and a
+//! failure when the heading-exact planner misses a target (the baselines are reported,
+//! not held to the targets).
 
-use super::{root, run, target_dir, venv, Result};
+use super::{publish, readme_block, root, run, target_dir, venv, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use posereg::suite::{self, Case, Ending};
 use posereg::PlannerKind;
@@ -63,12 +64,9 @@ pub fn accuracy(args: &[String]) -> Result {
     run(std::process::Command::new(venv()?).arg(root().join("xtask/accuracy_plot.py")).arg(&csv).arg(&png))?;
     println!("wrote {} and {}", csv.display(), png.display());
     if pairs == PAIRS {
-        readme(&table, check)?;
+        readme_block("cargo xtask accuracy", BLOCK, &table, check)?;
         if !check {
-            let picture = root().join("docs/accuracy.png");
-            fs::create_dir_all(root().join("docs")).map_err(|e| e.to_string())?;
-            fs::copy(&png, &picture).map_err(|e| format!("{}: {e}", picture.display()))?;
-            println!("copied the picture to {} (the README shows it)", picture.display());
+            publish(&png, "accuracy.png")?;
         }
     }
     let targeted = suite::Stats::of(cases.iter().zip(&results).filter(|(c, _)| c.targeted()).map(|(_, r)| r));
@@ -84,7 +82,8 @@ pub fn accuracy(args: &[String]) -> Result {
 
 /// The heading-exact planner's five worst runs by heading error, and its failures.
 fn worst(cases: &[Case], results: &[std::result::Result<Ending, String>]) {
-    let mut exact: Vec<_> = cases.iter().zip(results).filter(|(c, _)| c.planner == PlannerKind::HeadingExact).collect();
+    let mut exact: Vec<_> =
+        cases.iter().zip(results).filter(|(c, _)| c.is_method() && c.planner == PlannerKind::HeadingExact).collect();
     for (case, result) in &exact {
         if let Err(e) = result {
             println!("run {} (pair {}) failed: {e}", case.run, case.pair.index);
@@ -108,21 +107,4 @@ fn worst(cases: &[Case], results: &[std::result::Result<Ending, String>]) {
             );
         }
     }
-}
-
-/// Writes the table into the README, or with `check` fails when the README's differs.
-fn readme(table: &str, check: bool) -> Result {
-    let path = root().join("README.md");
-    let text = fs::read_to_string(&path).map_err(|e| e.to_string())?;
-    let fresh = posereg::readme::replace(&text, "cargo xtask accuracy", BLOCK, table)?;
-    if check {
-        if fresh != text {
-            return Err("the README's accuracy table is stale: run `cargo xtask accuracy`".into());
-        }
-        println!("the README's accuracy table is current");
-    } else {
-        fs::write(&path, fresh).map_err(|e| e.to_string())?;
-        println!("rewrote the README's accuracy table");
-    }
-    Ok(())
 }

@@ -7,7 +7,9 @@
 //!   (`--check`) and, where valgrind is installed, the memory check;
 //! - `cargo xtask results`: the README's parameter and results tables, regenerated from the code;
 //! - `cargo xtask accuracy [--pairs N] [--check]`: the seeded 2000-pair accuracy suite of both
-//!   planners on every core (table, target/accuracy/runs.csv and accuracy.png, README table);
+//!   planners and the baselines on every core (table, target/accuracy/runs.csv and accuracy.png, README table);
+//! - `cargo xtask compare`: the paper's comparison (Table 1, Figure 6) of the method and the two
+//!   baselines from ten starts: target/compare/table.md and paths.png, the README's table, docs/compare.png;
 //! - `cargo xtask campaign [--runs N] [--workers N | --scheduler ADDRESS] [--resume]`: the suite's
 //!   first N runs through the packed FMUs on Dask (xtask/campaign), target/campaign/runs.parquet;
 //! - `cargo xtask fuzz [CALLS]`: the FMUs, then the seeded fuzzer with CALLS calls (default 1 000 000);
@@ -15,6 +17,7 @@
 //!   cycles under valgrind memcheck (0 errors, 0 bytes definitely lost).
 
 mod accuracy;
+mod compare;
 mod docs;
 mod ssp;
 
@@ -234,6 +237,34 @@ fn fuzz(calls: &str) -> Result {
         .current_dir(root()))
 }
 
+/// Writes `table` into the README's block `name` that `command` generates, or with
+/// `check` fails when the README's differs.
+fn readme_block(command: &str, name: &str, table: &str, check: bool) -> Result {
+    let path = root().join("README.md");
+    let text = fs::read_to_string(&path).map_err(|e| e.to_string())?;
+    let fresh = posereg::readme::replace(&text, command, name, table)?;
+    if check {
+        if fresh != text {
+            return Err(format!("the README's {name} table is stale: run `{command}`"));
+        }
+        println!("the README's {name} table is current");
+    } else {
+        fs::write(&path, fresh).map_err(|e| e.to_string())?;
+        println!("rewrote the README's {name} table");
+    }
+    Ok(())
+}
+
+/// Copies a picture into docs/ as `name`, where the README shows it.
+fn publish(png: &Path, name: &str) -> Result {
+    let docs = root().join("docs");
+    let picture = docs.join(name);
+    fs::create_dir_all(&docs).map_err(|e| e.to_string())?;
+    fs::copy(png, &picture).map_err(|e| format!("{}: {e}", picture.display()))?;
+    println!("copied the picture to {} (the README shows it)", picture.display());
+    Ok(())
+}
+
 /// Rewrites the README's generated tables (parameters, results) from the code.
 fn results() -> Result {
     let path = root().join("README.md");
@@ -253,9 +284,10 @@ fn main() -> ExitCode {
         Some("fuzz") => fuzz(args.get(1).map_or("1000000", String::as_str)),
         Some("valgrind") => fmu().and_then(|fmus| valgrind(&fmus)),
         Some("accuracy") => accuracy::accuracy(&args[1..]),
+        Some("compare") => compare::compare(),
         Some("campaign") => campaign(&args[1..]),
         _ => Err("usage: cargo xtask (fmu | demo | test | results | accuracy [--pairs N] [--check] \
-                  | campaign [--runs N] [--workers N | --scheduler ADDRESS] [--resume] | fuzz [CALLS] \
+                  | compare | campaign [--runs N] [--workers N | --scheduler ADDRESS] [--resume] | fuzz [CALLS] \
                   | valgrind)"
             .to_string()),
     };
