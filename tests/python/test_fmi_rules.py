@@ -57,14 +57,16 @@ def test_a_wrong_guid_is_refused(capsys):
 
 def test_bad_parameters_are_named(capsys):
     reg = Slave(REGULATOR, "reg")
-    fails(lambda: reg.set(controller=3), capsys, "invalid option controller = 3")
+    fails(lambda: reg.set(controller=5), capsys, "invalid option controller = 5")
     reg.fmu.freeInstance()
     # refused when set, open bounds included, with the rule in the message; the value stays
     for name, value, message in [("l", 0.0, "invalid parameter l = 0: it must be a number in [1e-4, 100] m"),
                                  ("tau", -1.0, "invalid parameter tau = -1"),
                                  ("lookahead", 1.0, "invalid parameter lookahead = 1: it must be a number in (0, 1)"),
                                  ("phi_step", 0.0, "invalid parameter phi_step = 0"),
-                                 ("k1", -1.0, "invalid parameter k1 = -1")]:
+                                 ("k1", -1.0, "invalid parameter k1 = -1"),
+                                 ("ky", -1.0, "invalid parameter ky = -1"),
+                                 ("h_theta", 2e4, "invalid parameter h_theta = 20000")]:
         reg = Slave(REGULATOR, "reg")
         fails(lambda: reg.set(**{name: value}), capsys, f"[ERROR] fmi2SetReal: '{name}': {message}")
         reg.fmu.reset()
