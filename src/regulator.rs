@@ -84,7 +84,9 @@ pub struct Tracking {
     pub clipped: bool,
 }
 
-/// What the controller steers by.
+/// What the controller steers by. (One per regulator, read every step: boxing the
+/// larger variant would only add an indirection.)
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 enum Guide {
     /// The planned reference and the candidate it runs.

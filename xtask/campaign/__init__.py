@@ -24,8 +24,8 @@ POSE = ("x", "y", "theta")
 
 def suite_cases(posereg, runs):
     """The suite's first `runs` runs, with their FMU parameters and native results."""
-    # every pair has at least two runs (both planners): half as many pairs suffice
-    pairs = max(1, math.ceil(runs / 2))
+    # every pair has at least four runs (both planners, both baselines): a quarter as many pairs suffice
+    pairs = max(1, math.ceil(runs / 4))
     out = subprocess.run([str(posereg), "cases", str(pairs)], capture_output=True, text=True, check=True)
     return json.loads(out.stdout)[:runs]
 

@@ -7,7 +7,8 @@
 //! there is, and without one the outputs hold still until the first step, which is then
 //! the error. Afterwards every communication point gives commands from the current pose (direct
 //! feedthrough) and each step advances the tracker's integral state (METHOD.md sections
-//! 4 to 9). Its parameters and inputs are the core's descriptors (`posereg::parameters`).
+//! 4 to 9; the baselines of section 13, `controller` 3 and 4, have none, and 4 plans
+//! nothing). Its parameters and inputs are the core's descriptors (`posereg::parameters`).
 
 use fmi2_export::{export_fmi2, Experiment, Failure, Log, Model, Outcome, Phase, Variable};
 use posereg::codes::describe;
