@@ -7,7 +7,9 @@
 //!   (`--check`) and, where valgrind is installed, the memory check;
 //! - `cargo xtask results`: the README's parameter and results tables, regenerated from the code;
 //! - `cargo xtask accuracy [--pairs N] [--check]`: the seeded 2000-pair accuracy suite of both
-//!   planners on every core (table, target/accuracy/runs.csv and accuracy.png, README table);
+//!   planners and the baselines on every core (table, target/accuracy/runs.csv and accuracy.png, README table);
+//! - `cargo xtask compare`: the paper's comparison (Table 1, Figure 6) of the method and the two
+//!   baselines from ten starts: target/compare/table.md and paths.png, the README's table, docs/compare.png;
 //! - `cargo xtask campaign [--runs N] [--workers N | --scheduler ADDRESS] [--resume]`: the suite's
 //!   first N runs through the packed FMUs on Dask (xtask/campaign), target/campaign/runs.parquet;
 //! - `cargo xtask fuzz [CALLS]`: the FMUs, then the seeded fuzzer with CALLS calls (default 1 000 000);
@@ -19,6 +21,7 @@
 //! `--native` builds the FMUs for this machine only (binaries/linux64), not for every platform.
 
 mod accuracy;
+mod compare;
 mod docs;
 mod masters;
 mod platforms;
@@ -223,6 +226,34 @@ fn fuzz(calls: &str, native: bool) -> Result {
         .current_dir(root()))
 }
 
+/// Writes `table` into the README's block `name` that `command` generates, or with
+/// `check` fails when the README's differs.
+fn readme_block(command: &str, name: &str, table: &str, check: bool) -> Result {
+    let path = root().join("README.md");
+    let text = fs::read_to_string(&path).map_err(|e| e.to_string())?;
+    let fresh = posereg::readme::replace(&text, command, name, table)?;
+    if check {
+        if fresh != text {
+            return Err(format!("the README's {name} table is stale: run `{command}`"));
+        }
+        println!("the README's {name} table is current");
+    } else {
+        fs::write(&path, fresh).map_err(|e| e.to_string())?;
+        println!("rewrote the README's {name} table");
+    }
+    Ok(())
+}
+
+/// Copies a picture into docs/ as `name`, where the README shows it.
+fn publish(png: &Path, name: &str) -> Result {
+    let docs = root().join("docs");
+    let picture = docs.join(name);
+    fs::create_dir_all(&docs).map_err(|e| e.to_string())?;
+    fs::copy(png, &picture).map_err(|e| format!("{}: {e}", picture.display()))?;
+    println!("copied the picture to {} (the README shows it)", picture.display());
+    Ok(())
+}
+
 /// Rewrites the README's generated tables (parameters, results) from the code.
 fn results() -> Result {
     let path = root().join("README.md");
@@ -245,8 +276,9 @@ fn main() -> ExitCode {
         Some("valgrind") => fmu(native).and_then(|fmus| masters::valgrind(&fmus)),
         Some("foreign") => foreign(),
         Some("accuracy") => accuracy::accuracy(&args[1..]),
+        Some("compare") => compare::compare(),
         Some("campaign") => campaign(&args[1..], native),
-        _ => Err("usage: cargo xtask (fmu | demo | test | results | accuracy [--pairs N] [--check] \
+        _ => Err("usage: cargo xtask (fmu | demo | test | results | accuracy [--pairs N] [--check] | compare \
                   | campaign [--runs N] [--workers N | --scheduler ADDRESS] [--resume] | fuzz [CALLS] \
                   | valgrind | foreign) [--native]\n\
                   --native: build the FMUs for this machine only (linux64), not for every platform"
