@@ -1,5 +1,5 @@
 //! The FMUs' binaries for every desktop platform, cross-built on Linux: linux64 against
-//! glibc 2.17 and aarch64 Linux (zig through cargo-zigbuild), win64 (Debian's mingw-w64
+//! glibc 2.17 and aarch64 Linux (zig through cargo-zigbuild, both from PyPI), win64 (Debian's mingw-w64
 //! as linker), darwin64 as one universal dylib for both Macs (Debian's lld against the
 //! libSystem stubs zig ships; no SDK). zig would export every Rust symbol from a DLL or a
 //! dylib, as it ignores their export lists. The tools come from the registries on first
@@ -115,10 +115,9 @@ pub const MINGW: &str = "x86_64-w64-mingw32-gcc";
 /// The Debian packages of the linkers, by the program that shows one is there.
 const DEBIAN: [(&str, &str); 2] = [(MINGW, "gcc-mingw-w64-x86-64-win32"), (LLD, "lld")];
 const LLD: &str = "lld";
-const ZIGBUILD_VERSION: &str = "0.25.0";
 
-/// Installs what the cross builds need, where it is missing: rustup targets,
-/// cargo-zigbuild (pinned), and Debian's mingw-w64 linker. Zig comes with the venv.
+/// Installs what the cross builds need, where it is missing: rustup targets and the
+/// Debian linkers. Zig and cargo-zigbuild come with the venv (pinned, from PyPI).
 fn install() -> Result {
     let installed = Command::new("rustup")
         .args(["target", "list", "--installed"])
@@ -132,10 +131,6 @@ fn install() -> Result {
         .collect();
     if !missing.is_empty() {
         run(Command::new("rustup").args(["target", "add"]).args(missing))?;
-    }
-    let zigbuild = Command::new("cargo-zigbuild").arg("--version").output();
-    if !zigbuild.is_ok_and(|o| String::from_utf8_lossy(&o.stdout).contains(ZIGBUILD_VERSION)) {
-        run(cargo().args(["install", "--locked", "cargo-zigbuild", "--version", ZIGBUILD_VERSION]))?;
     }
     let packages: Vec<&str> = DEBIAN
         .iter()
@@ -162,8 +157,8 @@ fn install() -> Result {
     Ok(())
 }
 
-/// Builds the libraries of `crates` for the foreign platforms, with zig from `python`
-/// (the venv's).
+/// Builds the libraries of `crates` for the foreign platforms, with zig and
+/// cargo-zigbuild from the venv of `python`.
 pub fn build(platforms: &[Platform], crates: &[&str], python: &Path) -> Result {
     if platforms.iter().all(|p| p.linker == Linker::Host) {
         return Ok(());
