@@ -168,29 +168,48 @@ fn demo(native: bool) -> Result {
     run(Command::new(python).arg(root().join("xtask/demo.py")).arg(target_dir()).current_dir(root()))
 }
 
+/// Every check, each phase timed (CI has 20 minutes on 2 cores); the venv is installed
+/// while the Rust tests build, as neither waits on the other.
 fn test(native: bool) -> Result {
     let started = Instant::now();
+    let mut phases: Vec<(&str, f64)> = Vec::new();
+    let mut phase = |name, at: &mut Instant| {
+        phases.push((name, at.elapsed().as_secs_f64()));
+        *at = Instant::now();
+    };
+    let mut at = Instant::now();
+    let installing = std::thread::spawn(venv);
     run(cargo().args(["test", "--workspace", "--release"]))?;
     run(cargo().args(["build", "--release", "-p", "posereg-cli"]))?; // the Python tests compare with it
+    phase("Rust tests and the CLI", &mut at);
+    let python = installing.join().map_err(|_| "the venv's installation panicked")??;
+    phase("the venv (its rest)", &mut at);
     let fmus = fmu(native)?;
-    let python = venv()?;
+    phase("the FMUs", &mut at);
     let packed = if native { std::slice::from_ref(&platforms::NATIVE) } else { &platforms::ALL[..] };
     let platforms: Vec<&str> = packed.iter().filter(|p| p.fmu_dir.is_empty()).map(|p| p.folder).collect();
     run(Command::new(&python)
-        .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/python"])
+        .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "-n", "auto", "--maxprocesses", "4", "tests/python"])
         .env("POSEREG_TARGET_DIR", target_dir())
         .env("POSEREG_PLATFORMS", platforms.join(" "))
         .current_dir(root()))?;
+    phase("Python tests", &mut at);
     accuracy::accuracy(&["--check".to_string()])?; // the full suite: its targets and the README's table
+    phase("the accuracy suite", &mut at);
     if Command::new("valgrind").arg("--version").output().is_ok_and(|o| o.status.success()) {
         masters::valgrind(&fmus)?;
     } else {
         println!("note: valgrind is not installed, so the memory check did not run (.ci/run installs it)");
     }
+    phase("valgrind", &mut at);
     if native {
         println!("note: --native: no foreign binaries were built, so none ran under wine or qemu");
     } else {
         masters::foreign(&fmus, &python)?;
+    }
+    phase("wine and qemu", &mut at);
+    for (name, seconds) in &phases {
+        println!("  {seconds:6.0} s  {name}");
     }
     println!("cargo xtask test: all passed in {:.0} s", started.elapsed().as_secs_f64());
     Ok(())
