@@ -81,6 +81,13 @@ pub fn n(a: f64) -> Vec2 {
     Vec2::new(-s, c)
 }
 
+/// (u(a), n(a)) from one sine and cosine: the platform's `sin_cos` was one LLVM
+/// intrinsic that the compiler merged between `u` and `n`; `libm`'s is a plain call.
+pub fn frame(a: f64) -> (Vec2, Vec2) {
+    let (s, c) = math::sin_cos(a);
+    (Vec2::new(c, s), Vec2::new(-s, c))
+}
+
 /// Maps an angle to (-pi, pi].
 pub fn wrap(a: f64) -> f64 {
     let r = (a + PI).rem_euclid(TAU) - PI;

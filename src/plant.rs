@@ -31,7 +31,8 @@ impl Disturbance {
         Disturbance { offset, amplitude: 0.0, frequency: 0.0 }
     }
     pub fn at(&self, t: f64) -> f64 {
-        self.offset + self.amplitude * math::sin(TAU * self.frequency * t)
+        // the phase reduced to one cycle first: exact, and libm's sine is slow on huge arguments
+        self.offset + self.amplitude * math::sin(TAU * (self.frequency * t).fract())
     }
     fn is_constant(&self) -> bool {
         self.amplitude == 0.0 || self.frequency == 0.0

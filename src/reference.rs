@@ -4,7 +4,7 @@
 //! (METHOD.md section 11), or the axle path z_d = p_f + P of the tracker's reference
 //! robot (METHOD.md 13).
 
-use crate::geometry::{n, Direction, Vec2};
+use crate::geometry::{Direction, Vec2};
 use crate::ode::rk4_from;
 use crate::peak::peak;
 use crate::planner::path::Curve;
@@ -75,7 +75,7 @@ impl Reference {
             Shape::Axle { l } => {
                 let speed = dp.norm();
                 let along = dp * (1.0 / speed);
-                let turn = n(dp.angle()) * (l * self.curve.curvature(sigma) * speed);
+                let turn = Vec2::new(-along.y, along.x) * (l * self.curve.curvature(sigma) * speed); // n of dp's angle
                 (p + along * l, dp + turn)
             }
         }

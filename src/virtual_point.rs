@@ -1,7 +1,7 @@
 //! The controlled point z at distance l ahead of (forward) or behind (backward) the
 //! wheel axle, and the input matrix M of z' = M(theta) (w + d) (METHOD.md section 3).
 
-use crate::geometry::{n, u, Direction, Pose, Vec2};
+use crate::geometry::{frame, u, Direction, Pose, Vec2};
 use crate::plant::Command;
 use serde::{Deserialize, Serialize};
 
@@ -25,12 +25,14 @@ impl VirtualPoint {
 
     /// M(theta) w = v u(theta) + s l omega n(theta).
     pub fn velocity(&self, theta: f64, w: Command) -> Vec2 {
-        u(theta) * w.v + n(theta) * (self.offset() * w.omega)
+        let (u, n) = frame(theta);
+        u * w.v + n * (self.offset() * w.omega)
     }
 
     /// M(theta)^-1 a = (u . a, n . a / (s l)).
     pub fn inverse(&self, theta: f64, a: Vec2) -> Command {
-        Command { v: u(theta).dot(a), omega: n(theta).dot(a) / self.offset() }
+        let (u, n) = frame(theta);
+        Command { v: u.dot(a), omega: n.dot(a) / self.offset() }
     }
 }
 
