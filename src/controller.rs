@@ -20,9 +20,9 @@ pub struct Sample {
     /// Reference velocity z_d' (m/s), exact.
     pub z_d_dot: Vec2,
     /// The reference heading (rad): the reference robot's theta_r, or the goal's for the
-    /// stabiliser. PIC and STC steer by z_d' alone.
+    /// stabiliser; 0 for PIC and STC, which steer by z_d' alone.
     pub heading: f64,
-    /// Its rate (rad/s): the reference robot's omega_r, 0 for the stabiliser.
+    /// Its rate (rad/s): the reference robot's omega_r; 0 for the others.
     pub turn_rate: f64,
 }
 

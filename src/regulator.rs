@@ -143,12 +143,12 @@ impl Regulator {
     pub fn track(&self, t: f64, pose: &Pose) -> Tracking {
         let (z, z_d, z_d_dot, (heading, turn_rate)) = match &self.guide {
             Guide::Path { reference, .. } => {
-                let z = match self.controller.gains().kind().steers_virtual_point() {
-                    true => self.point.point(pose),
-                    false => pose.position(),
-                };
                 let (z_d, z_d_dot) = reference.at(t);
-                (z, z_d, z_d_dot, reference.heading(t))
+                match self.controller.gains().kind().steers_virtual_point() {
+                    // PIC and STC steer by z_d' alone: no reference heading to compute
+                    true => (self.point.point(pose), z_d, z_d_dot, (0.0, 0.0)),
+                    false => (pose.position(), z_d, z_d_dot, reference.heading(t)),
+                }
             }
             Guide::Goal(goal) => (pose.position(), goal.position(), Vec2::ZERO, (goal.theta, 0.0)),
         };
