@@ -27,7 +27,6 @@ mod masters;
 mod platforms;
 mod ssp;
 
-use platforms::Platform;
 use std::collections::BTreeMap;
 use std::fs;
 use std::io::Write;
@@ -87,7 +86,7 @@ fn fmu(native: bool) -> Result<Vec<PathBuf>> {
         build.args(["-p", krate]);
     }
     run(&mut build)?;
-    let platforms: &[Platform] = if native { std::slice::from_ref(&platforms::NATIVE) } else { &platforms::ALL };
+    let platforms = platforms::packed(native);
     let python = if native { PathBuf::new() } else { venv()? };
     platforms::build(platforms, &MODELS, &python)?;
     let out_dir = target_dir().join("fmu");
@@ -186,8 +185,8 @@ fn test(native: bool) -> Result {
     phase("the venv (its rest)", &mut at);
     let fmus = fmu(native)?;
     phase("the FMUs", &mut at);
-    let packed = if native { std::slice::from_ref(&platforms::NATIVE) } else { &platforms::ALL[..] };
-    let platforms: Vec<&str> = packed.iter().filter(|p| p.fmu_dir.is_empty()).map(|p| p.folder).collect();
+    let platforms: Vec<&str> =
+        platforms::packed(native).iter().filter(|p| p.fmu_dir.is_empty()).map(|p| p.folder).collect();
     run(Command::new(&python)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "-n", "auto", "--maxprocesses", "4", "tests/python"])
         .env("POSEREG_TARGET_DIR", target_dir())
@@ -196,7 +195,7 @@ fn test(native: bool) -> Result {
     phase("Python tests", &mut at);
     accuracy::accuracy(&["--check".to_string()])?; // the full suite: its targets and the README's table
     phase("the accuracy suite", &mut at);
-    if Command::new("valgrind").arg("--version").output().is_ok_and(|o| o.status.success()) {
+    if masters::found("valgrind") {
         masters::valgrind(&fmus)?;
     } else {
         println!("note: valgrind is not installed, so the memory check did not run (.ci/run installs it)");

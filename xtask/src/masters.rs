@@ -89,7 +89,8 @@ pub fn valgrind(fmus: &[PathBuf]) -> Result {
     Ok(())
 }
 
-fn found(program: &str) -> bool {
+/// Whether `program --version` runs and succeeds here.
+pub fn found(program: &str) -> bool {
     Command::new(program).arg("--version").output().is_ok_and(|o| o.status.success())
 }
 

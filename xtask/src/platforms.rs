@@ -85,14 +85,20 @@ pub const LINUX_AARCH64: Platform = Platform {
 
 pub const ALL: [Platform; 4] = [LINUX64, WIN64, DARWIN64, LINUX_AARCH64];
 
+/// What `cargo xtask fmu` packs: every platform, or with `native` this machine's only.
+pub fn packed(native: bool) -> &'static [Platform] {
+    if native {
+        std::slice::from_ref(&NATIVE)
+    } else {
+        &ALL
+    }
+}
+
 impl Platform {
     /// The extension of the library inside the FMU.
-    pub fn extension(&self) -> &'static str {
-        match self.folder {
-            "win64" => "dll",
-            "darwin64" => "dylib",
-            _ => "so",
-        }
+    pub fn extension(&self) -> String {
+        let file = (self.file)("");
+        file.rsplit('.').next().unwrap_or_default().to_string()
     }
 
     /// The built library of a crate (for a universal binary, the one `build` joins).
