@@ -51,7 +51,7 @@ fn closed_loop(c: &mut Criterion) {
 fn worst_cases(c: &mut Criterion) {
     let mut config = Config { goal: Pose::new(0.0, 0.0, 150f64.to_radians()), ..Config::default() };
     config.planner.phi_step = 2f64.to_radians();
-    config.planner.v_max = 100.0;
+    config.planner.limits.v_max = 100.0;
     c.bench_function("worst plan: heading-exact, phi_step 2 deg (6 frames, 1116 candidates), limits checked", |b| {
         b.iter(|| plan(black_box(PAPER_START), black_box(&config), 0.0).unwrap())
     });
@@ -63,7 +63,7 @@ fn worst_cases(c: &mut Criterion) {
     // and with a tau too short for v_max every candidate's limits are checked
     let lateral = Pose::new(0.0, 2.0, 0.0);
     config.goal = Pose::default();
-    config.planner.v_max = 1e-3;
+    config.planner.limits.v_max = 1e-3;
     for kind in [PlannerKind::Paper, PlannerKind::HeadingExact] {
         config.planner.kind = kind;
         c.bench_function(&format!("worst plan: {kind:?}, lateral start, phi_step 2 deg, tau too short"), |b| {

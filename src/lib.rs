@@ -32,7 +32,7 @@ pub use planning::options::{DirectionMode, Options, PlannerKind, Target};
 pub use planning::path::Family;
 pub use planning::planner::Plan;
 pub use planning::reference::TimeLaw;
-pub use robot::command::Command;
+pub use robot::command::{Command, Limits};
 pub use robot::plant::{Disturbance, Motion, Unicycle, PAPER_START};
 pub use robot::sensor::{Reading, Sampler, Sensor};
 pub use runtime::regulator::{Config, Regulator};

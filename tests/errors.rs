@@ -3,6 +3,7 @@
 
 use posereg::parameters::table::{Param, REGULATOR};
 use posereg::planning::error::Error as PlanError;
+use posereg::robot::command::Limits;
 use posereg::robot::plant::Disturbance;
 use posereg::{plan, simulate, Config, DirectionMode, Gains, Options, PlannerKind, Pose, Scenario, Target};
 use posereg::{Error, Parameter};
@@ -45,8 +46,8 @@ fn each_bad_parameter_is_named() {
     assert_invalid(with(&|s| s.config.planner.lookahead = 0.0), Parameter::Lookahead, 0.0);
     assert_invalid(with(&|s| s.config.planner.lookahead = 1.0), Parameter::Lookahead, 1.0);
     assert_invalid(with(&|s| s.config.planner.length_factor = 0.99), Parameter::LengthFactor, 0.99);
-    assert_invalid(with(&|s| s.config.planner.v_max = -1.0), Parameter::VMax, -1.0);
-    assert_invalid(with(&|s| s.config.planner.omega_max = f64::NAN), Parameter::OmegaMax, f64::NAN);
+    assert_invalid(with(&|s| s.config.planner.limits.v_max = -1.0), Parameter::VMax, -1.0);
+    assert_invalid(with(&|s| s.config.planner.limits.omega_max = f64::NAN), Parameter::OmegaMax, f64::NAN);
     assert_invalid(with(&|s| s.config.goal.x = f64::NAN), Parameter::XGoal, f64::NAN);
     assert_invalid(with(&|s| s.config.goal.y = f64::NEG_INFINITY), Parameter::YGoal, f64::NEG_INFINITY);
     assert_invalid(with(&|s| s.config.goal.theta = f64::NAN), Parameter::ThetaGoal, f64::NAN);
@@ -145,7 +146,8 @@ fn tau_too_short_names_the_shortest_feasible_tau() {
     let start = Pose::new(3.0, 2.0, PI);
     let goal = Pose::new(0.0, 0.0, 0.0);
     for kind in [PlannerKind::Paper, PlannerKind::HeadingExact] {
-        let limited = Options { kind, v_max: 0.1, omega_max: 3.0, ..Options::default() };
+        let limited =
+            Options { kind, limits: Limits { v_max: 0.1, omega_max: 3.0, ..Limits::default() }, ..Options::default() };
         let e = plan_error(start, goal, limited);
         let Error::Plan(PlanError::TauTooShort { minimum_tau, .. }) = e else { panic!("{kind:?}: {e}") };
         assert!(minimum_tau > 30.0, "{kind:?}: {minimum_tau}");
@@ -166,13 +168,15 @@ fn the_limits_choose_among_the_candidates_not_only_check_the_chosen_one() {
         let free = Config { goal, planner: Options { kind, ..Options::default() }, ..Config::default() };
         let best = plan(start, &free, 0.0).unwrap();
         let vp = posereg::robot::virtual_point::VirtualPoint { l: free.l, direction: best.chosen.spec.pass };
-        let (_, omega_peak) = best.reference.peaks(&vp, start.theta, 200);
+        let omega_peak = best.reference.peaks(&vp, start.theta, 200).omega;
         let mut limited = free;
-        limited.planner.omega_max = omega_peak * 0.9;
+        limited.planner.limits.omega_max = omega_peak * 0.9;
         match plan(start, &limited, 0.0) {
             Ok(p) => {
                 let vp = posereg::robot::virtual_point::VirtualPoint { l: free.l, direction: p.chosen.spec.pass };
-                assert!(p.reference.peaks(&vp, start.theta, 200).1 <= limited.planner.omega_max * (1.0 + 1e-12));
+                assert!(
+                    p.reference.peaks(&vp, start.theta, 200).omega <= limited.planner.limits.omega_max * (1.0 + 1e-12)
+                );
                 assert_ne!(p.selected, best.selected, "{kind:?}: another candidate");
             }
             Err(e) => assert!(matches!(e, Error::Plan(PlanError::TauTooShort { .. })), "{kind:?}: {e}"),

@@ -25,11 +25,10 @@ fn the_peaks_are_resolved() {
                 };
                 let r = Reference { curve: c.curve, shape, ..p.reference };
                 let vp = VirtualPoint { l: config.l, direction: c.spec.pass };
-                let (v, omega) = r.peaks(&vp, start.theta, NOMINAL_STEPS);
-                let (v_fine, omega_fine) = r.peaks(&vp, start.theta, 4000);
+                let (coarse, fine) = (r.peaks(&vp, start.theta, NOMINAL_STEPS), r.peaks(&vp, start.theta, 4000));
                 let close = |a: f64, b: f64| (a - b).abs() <= 0.01 * b;
-                assert!(close(v, v_fine), "{kind:?} {:?}: v {v} vs {v_fine}", c.spec);
-                assert!(close(omega, omega_fine), "{kind:?} {:?}: omega {omega} vs {omega_fine}", c.spec);
+                assert!(close(coarse.v, fine.v), "{kind:?} {:?}: v {coarse:?} vs {fine:?}", c.spec);
+                assert!(close(coarse.omega, fine.omega), "{kind:?} {:?}: omega {coarse:?} vs {fine:?}", c.spec);
                 checked += 1;
             }
         }

@@ -141,7 +141,9 @@ fn plan_json(plan: &Plan) -> Value {
                         Verdict::WrongDirection => "wrong direction".to_string(),
                         Verdict::TooLong => "too long".to_string(),
                         Verdict::NearCusp => "near-cusp".to_string(),
-                        Verdict::OverLimits { minimum_tau } => format!("over the limits (fits from tau = {minimum_tau:.3} s)"),
+                        Verdict::OverLimits { minimum_tau, bound } => {
+                            format!("over {} (fits from tau = {minimum_tau:.3} s)", bound.name())
+                        },
                         Verdict::Admissible => "admissible".to_string(),
                     };
                     (verdict, Some(a), Some(a.slope_error))

@@ -166,12 +166,17 @@ parameters! {
             "Fraction of the path left where the slope error is taken";
         LengthFactor "length_factor": real("1", LENGTH_FACTOR) = planner.length_factor,
             "Longest admissible path over the straight distance";
-        VMax "v_max": real("m/s", LIMIT) = planner.v_max, "Linear speed limit checked when planning, 0 = none";
-        OmegaMax "omega_max": real("rad/s", LIMIT) = planner.omega_max,
-            "Angular speed limit checked when planning, 0 = none";
+        VMax "v_max": real("m/s", LIMIT) = planner.limits.v_max,
+            "Limit of |v|: the commands keep within it, the plan within 80 %, 0 = none";
+        OmegaMax "omega_max": real("rad/s", LIMIT) = planner.limits.omega_max,
+            "Limit of |omega|: the commands keep within it, the plan within 80 %, 0 = none";
         WheelRadius "wheel_radius": real("m", DIMENSION) = wheels.radius, "Wheel radius, for omega_left and omega_right";
         Track "track": real("m", DIMENSION) = wheels.track,
             "Distance between the wheels, for omega_left and omega_right";
+        AMax "a_max": real("m/s2", LIMIT) = planner.limits.a_max,
+            "Limit of |dv/dt|: the commands change within it per step, the plan within 80 %, 0 = none";
+        OmegaRateMax "alpha_max": real("rad/s2", LIMIT) = planner.limits.alpha_max,
+            "Limit of |d omega/dt|: the commands change within it per step, the plan within 80 %, 0 = none";
     }
     /// The measured pose PoseRegulator plans from and tracks with (its inputs).
     MEASURED_POSE: Pose {

@@ -4,6 +4,7 @@
 use crate::numerics::geometry::Direction;
 use crate::numerics::math;
 use crate::planning::path::{Bends, Curve, Family, Singularity};
+use crate::robot::command::Bound;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -17,9 +18,11 @@ pub enum Verdict {
     /// l times its peak curvature exceeds NEAR_CUSP: the heading flip it asks for is
     /// more than the robot can follow (METHOD.md 11.2).
     NearCusp,
-    /// Its nominal peak commands exceed v_max or omega_max; it fits from this tau on.
+    /// Its nominal motion exceeds PLAN_SHARE of a limit (`bound` the one that needs the
+    /// longest tau); it fits from this tau on.
     OverLimits {
         minimum_tau: f64,
+        bound: Bound,
     },
     Admissible,
 }

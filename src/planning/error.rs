@@ -1,6 +1,8 @@
 //! Why planning failed (METHOD.md section 10). Every message names the cause and what
 //! to change.
 
+use crate::planning::options::PLAN_SHARE;
+use crate::robot::command::Bound;
 use std::fmt;
 
 /// Why no plan could be made.
@@ -16,8 +18,9 @@ pub enum Error {
         near_cusp: usize,
         length_factor: f64,
     },
-    /// With the given limits no candidate can be followed in tau.
-    TauTooShort { tau: f64, minimum_tau: f64 },
+    /// With the given limits no candidate can be followed in tau; `bound` is the limit
+    /// that sets the best-fitting candidate's minimum_tau.
+    TauTooShort { tau: f64, minimum_tau: f64, bound: Bound },
 }
 
 impl fmt::Display for Error {
@@ -35,10 +38,13 @@ impl fmt::Display for Error {
                  and {too_long} are longer than length_factor = {length_factor} times the straight distance; \
                  raise length_factor or allow both directions (direction_mode = 0)"
             ),
-            Error::TauTooShort { tau, minimum_tau } => write!(
+            Error::TauTooShort { tau, minimum_tau, bound } => write!(
                 f,
                 "tau = {tau} s is too short for the robot's limits: every candidate path's planned motion \
-                 exceeds v_max or omega_max; tau >= {minimum_tau:.3} s keeps the best-fitting one within them"
+                 exceeds {share} % of a limit (the best-fitting one's of {bound}); tau >= {minimum_tau:.3} s keeps \
+                 it within {share} % of each, the headroom the tracker needs; or raise {bound}",
+                share = PLAN_SHARE * 100.0,
+                bound = bound.name()
             ),
         }
     }

@@ -3,6 +3,7 @@
 
 use crate::numerics::geometry::{u, Direction, Pose, Vec2};
 use crate::planning::reference::TimeLaw;
+use crate::robot::command::Limits;
 use serde::{Deserialize, Serialize};
 
 /// Which motion directions the planner may use.
@@ -36,6 +37,11 @@ pub enum PlannerKind {
     HeadingExact,
 }
 
+/// The share of each limit a plan may use: the tracker needs headroom above the
+/// nominal motion to correct errors and reject disturbances (the paper's d takes 0.1 m/s
+/// and 0.1 rad/s), and commands held at a limit stop the integral states.
+pub const PLAN_SHARE: f64 = 0.8;
+
 /// Planner options; `Default` gives the paper's values with the heading-exact planner.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Options {
@@ -49,9 +55,9 @@ pub struct Options {
     pub lookahead: f64,
     /// Longest admissible path over the straight distance.
     pub length_factor: f64,
-    /// Robot limits the plan must respect (m/s, rad/s); 0: no limit.
-    pub v_max: f64,
-    pub omega_max: f64,
+    /// The robot's limits: the planned motion keeps within PLAN_SHARE of each (the
+    /// planner's check), the regulator's commands within them.
+    pub limits: Limits,
 }
 
 impl Default for Options {
@@ -64,8 +70,7 @@ impl Default for Options {
             phi_step: 10f64.to_radians(),
             lookahead: 0.1,
             length_factor: 2.0,
-            v_max: 0.0,
-            omega_max: 0.0,
+            limits: Limits::default(),
         }
     }
 }

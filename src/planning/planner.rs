@@ -6,10 +6,10 @@
 use crate::numerics::geometry::{line_angle, u, wrap, Direction, Vec2};
 use crate::planning::candidate::{heading_exact_cost, Assessed, Candidate, Spec, Verdict};
 use crate::planning::error::Error;
-use crate::planning::options::{point_goal, DirectionMode, Follower, Options, PlannerKind, Request};
+use crate::planning::options::{point_goal, DirectionMode, Follower, Options, PlannerKind, Request, PLAN_SHARE};
 use crate::planning::path::{Curve, Family};
 use crate::planning::reference::{Reference, Shape};
-use crate::robot::command::limit;
+use crate::robot::command::{limit, Bound};
 use crate::robot::virtual_point::VirtualPoint;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -125,19 +125,27 @@ impl Task {
         Candidate::Assessed(Assessed { spec, curve, length, slope_error, mismatch, bends, cost, verdict })
     }
 
-    /// Admissible, or over the limits with the shortest tau that fits (the peaks scale
-    /// with 1 / tau).
+    /// Admissible, or over the limits with the shortest tau that fits and the limit
+    /// that sets it: the speed peaks scale with 1 / tau, the rate peaks with 1 / tau^2
+    /// (so a rate over its share by `ratio` fits at tau sqrt(ratio)).
     fn limits(&self, curve: Curve, pass: Direction) -> Verdict {
         if !self.limited {
             return Verdict::Admissible;
         }
-        let options = self.options();
+        let limits = self.options().limits;
         let vp = VirtualPoint { l: self.request.l, direction: pass };
-        let (v_peak, omega_peak) = self.reference(curve, pass).peaks(&vp, self.request.start.theta, NOMINAL_STEPS);
-        let ratio = |peak: f64, limit: Option<f64>| limit.map_or(0.0, |m| peak / m);
-        let worst = ratio(v_peak, limit(options.v_max)).max(ratio(omega_peak, limit(options.omega_max)));
+        let peaks = self.reference(curve, pass).peaks(&vp, self.request.start.theta, NOMINAL_STEPS);
+        let over = |bound: Bound, peak: f64| limit(limits.of(bound)).map_or(0.0, |m| peak / (PLAN_SHARE * m));
+        let (worst, bound) = [
+            (over(Bound::V, peaks.v), Bound::V),
+            (over(Bound::Omega, peaks.omega), Bound::Omega),
+            (over(Bound::A, peaks.a).sqrt(), Bound::A),
+            (over(Bound::Alpha, peaks.alpha).sqrt(), Bound::Alpha),
+        ]
+        .into_iter()
+        .fold((0.0, Bound::V), |best, next| if next.0 > best.0 { next } else { best });
         if worst > 1.0 {
-            Verdict::OverLimits { minimum_tau: self.request.tau * worst }
+            Verdict::OverLimits { minimum_tau: self.request.tau * worst, bound }
         } else {
             Verdict::Admissible
         }
@@ -186,7 +194,7 @@ impl Task {
 /// The request's values are taken as they are: `parameters::plan` checks them first.
 pub fn plan(request: &Request) -> Result<Plan, Error> {
     let options = &request.options;
-    let limited = limit(options.v_max).is_some() || limit(options.omega_max).is_some();
+    let limited = options.limits.any();
     let task = Task { request: *request, limited };
     let mut candidates = Vec::with_capacity(match options.kind {
         PlannerKind::Paper => 80,
@@ -241,12 +249,12 @@ fn no_candidate(candidates: &[Candidate], length_factor: f64, tau: f64) -> Error
     let assessed = || candidates.iter().filter_map(Candidate::assessed);
     let over = assessed()
         .filter_map(|a| match a.verdict {
-            Verdict::OverLimits { minimum_tau } => Some(minimum_tau),
+            Verdict::OverLimits { minimum_tau, bound } => Some((minimum_tau, bound)),
             _ => None,
         })
-        .fold(f64::INFINITY, f64::min);
-    if over.is_finite() {
-        return Error::TauTooShort { tau, minimum_tau: over };
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some((minimum_tau, bound)) = over {
+        return Error::TauTooShort { tau, minimum_tau, bound };
     }
     let count = |verdict| assessed().filter(|a| a.verdict == verdict).count();
     Error::NoAdmissibleCandidate {

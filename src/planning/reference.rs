@@ -48,6 +48,16 @@ pub enum Shape {
     ReferenceRobot,
 }
 
+/// The peaks of a nominal motion: |v| (m/s), |omega| (rad/s), |dv/dt| (m/s^2) and
+/// |d omega/dt| (rad/s^2).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Peaks {
+    pub v: f64,
+    pub omega: f64,
+    pub a: f64,
+    pub alpha: f64,
+}
+
 /// A planned path run in time.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Reference {
@@ -111,37 +121,53 @@ impl Reference {
         (self.direction.heading_along(dp), self.curve.curvature(sigma) * dp.norm() * rate)
     }
 
-    /// The peak |v| and |omega| of the nominal motion: for the axle shapes the exact
-    /// solution (v = |P'| sigma', omega = kappa v: steps / 4 samples refined around their
-    /// local maxima), for the controlled point the zero dynamics from heading `theta0` (RK4,
-    /// `steps` steps). Both scale with 1 / tau.
-    pub fn peaks(&self, vp: &VirtualPoint, theta0: f64, steps: usize) -> (f64, f64) {
-        let (mut v_peak, mut omega_peak) = (0.0f64, 0.0f64);
+    /// The peaks of the nominal motion: for the axle shapes of the exact solution (v =
+    /// |P'| sigma', omega = kappa v, and their rates by central differences: steps / 4
+    /// samples refined around their local maxima), for the controlled point of the zero
+    /// dynamics from heading `theta0` (RK4, `steps` steps; the rates from successive
+    /// commands). The speeds scale with 1 / tau, the rates with 1 / tau^2. The rates are
+    /// taken inside (t0, t0 + tau): the linear time law's steps from and to rest there
+    /// are jumps no rate limit fits (the regulator's rate limit smooths them).
+    pub fn peaks(&self, vp: &VirtualPoint, theta0: f64, steps: usize) -> Peaks {
+        let mut p = Peaks::default();
         match self.shape {
             Shape::Axle { .. } | Shape::ReferenceRobot => {
                 // closed forms of the time fraction r, sampled and refined (`peak`)
-                let v = |r: f64| {
+                let w = |r: f64| {
                     let (sigma, rate) = self.law.eval(r);
-                    (sigma, self.curve.derivative(sigma).norm() * rate / self.tau)
+                    let v = self.curve.derivative(sigma).norm() * rate / self.tau;
+                    Command { v, omega: self.curve.curvature(sigma) * v }
+                };
+                // d/dt = d/dr / tau; a step well inside a near-cusp's width
+                let dr = 1e-6;
+                let rate = |r: f64| {
+                    let (before, after) = (w(r - dr), w(r + dr));
+                    let scale = 0.5 / (dr * self.tau);
+                    Command { v: (after.v - before.v) * scale, omega: (after.omega - before.omega) * scale }
                 };
                 let samples = (steps / 4).max(8);
-                v_peak = peak(|r| v(r).1, samples);
-                omega_peak = peak(
-                    |r| {
-                        let (sigma, v) = v(r);
-                        (self.curve.curvature(sigma) * v).abs()
-                    },
-                    samples,
-                );
+                p.v = peak(|r| w(r).v, samples);
+                p.omega = peak(|r| w(r).omega.abs(), samples);
+                p.a = peak(|r| rate(r).v.abs(), samples);
+                p.alpha = peak(|r| rate(r).omega.abs(), samples);
             }
             Shape::ControlledPoint => {
+                let h = self.tau / steps as f64;
+                let (mut previous, mut k) = (Command::default(), 0);
                 self.nominal(vp, theta0, steps, |_, _, w| {
-                    v_peak = v_peak.max(w.v.abs());
-                    omega_peak = omega_peak.max(w.omega.abs());
+                    p.v = p.v.max(w.v.abs());
+                    p.omega = p.omega.max(w.omega.abs());
+                    // the differences of the steps' commands, but those from and to rest
+                    if (2..steps).contains(&k) {
+                        p.a = p.a.max((w.v - previous.v).abs() / h);
+                        p.alpha = p.alpha.max((w.omega - previous.omega).abs() / h);
+                    }
+                    k += 1;
+                    previous = w;
                 });
             }
         }
-        (v_peak, omega_peak)
+        p
     }
 
     /// The motion of a robot whose controlled point follows this reference exactly, with

@@ -11,7 +11,7 @@ use crate::planning::error::Error;
 use crate::planning::options::{Follower, Options, PlannerKind, Request, Target};
 use crate::planning::planner::{plan, Plan};
 use crate::planning::reference::Reference;
-use crate::robot::command::Command;
+use crate::robot::command::{Command, Limited, Limits};
 use crate::robot::virtual_point::VirtualPoint;
 use crate::robot::wheels::Wheels;
 use serde::{Deserialize, Serialize};
@@ -107,6 +107,10 @@ pub struct Regulator {
     point: VirtualPoint,
     controller: Controller,
     target: Target,
+    limits: Limits,
+    /// The last command and the step after it (s), which the rate limits start from;
+    /// `None` until the first step (and always without limits).
+    previous: Option<(Command, f64)>,
 }
 
 impl Regulator {
@@ -138,6 +142,8 @@ impl Regulator {
                 (PlannerKind::Paper, true) => config.planner.target,
                 _ => Target::Axle,
             },
+            limits: config.planner.limits,
+            previous: None,
         }
     }
 
@@ -168,15 +174,33 @@ impl Regulator {
         Tracking { z, z_d, sample, clipped }
     }
 
-    /// Commands for the tracking state; does not change the regulator.
+    /// Commands for the tracking state, within the limits; does not change the
+    /// regulator. The rate limits take the last step's h, as the next is not known yet
+    /// (a master's steps rarely change); at the first point only the speed limits apply.
     pub fn command(&self, tracking: &Tracking) -> Command {
-        self.controller.output(&self.point, &tracking.sample)
+        self.limited(tracking).command
+    }
+
+    fn limited(&self, tracking: &Tracking) -> Limited {
+        let w = self.controller.output(&self.point, &tracking.sample);
+        match self.limits.any() {
+            true => self.limits.apply(w, self.previous),
+            false => Limited { command: w, active: false },
+        }
     }
 
     /// Advances the controller over a step of `h` seconds that starts at `tracking`; the
-    /// integral states hold while the error is clipped.
+    /// integral states hold while the error is clipped or a limit is active (conditional
+    /// integration: a limited command no longer follows the states, so integrating would
+    /// only wind them up, and holding them needs no gain of its own as back-calculation
+    /// would). Records the command and h for the next rate limit.
     pub fn advance(&mut self, tracking: &Tracking, h: f64) {
-        if !tracking.clipped {
+        let mut limited = false;
+        if self.limits.any() {
+            let w = self.limited(tracking);
+            (limited, self.previous) = (w.active, Some((w.command, h)));
+        }
+        if !tracking.clipped && !limited {
             self.controller.advance(&self.point, &tracking.sample, h);
         }
     }
