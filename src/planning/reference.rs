@@ -124,10 +124,11 @@ impl Reference {
     /// The peaks of the nominal motion: for the axle shapes of the exact solution (v =
     /// |P'| sigma', omega = kappa v, and their rates by central differences: steps / 4
     /// samples refined around their local maxima), for the controlled point of the zero
-    /// dynamics from heading `theta0` (RK4, `steps` steps; the rates from successive
-    /// commands). The speeds scale with 1 / tau, the rates with 1 / tau^2. The rates are
-    /// taken inside (t0, t0 + tau): the linear time law's steps from and to rest there
-    /// are jumps no rate limit fits (the regulator's rate limit smooths them).
+    /// dynamics from heading `theta0` (RK4, `steps` steps, the rates at each by central
+    /// differences along the motion). The speeds scale with 1 / tau, the rates with
+    /// 1 / tau^2. The rates are taken inside (t0, t0 + tau): the linear time law's steps
+    /// from and to rest there are jumps no rate limit fits (the regulator's rate limit
+    /// smooths them).
     pub fn peaks(&self, vp: &VirtualPoint, theta0: f64, steps: usize) -> Peaks {
         let mut p = Peaks::default();
         match self.shape {
@@ -152,18 +153,19 @@ impl Reference {
                 p.alpha = peak(|r| rate(r).omega.abs(), samples);
             }
             Shape::ControlledPoint => {
-                let h = self.tau / steps as f64;
-                let (mut previous, mut k) = (Command::default(), 0);
-                self.nominal(vp, theta0, steps, |_, _, w| {
+                // the rates along the motion, by central differences over 2 dt
+                let dt = 1e-6 * self.tau;
+                let mut k = 0;
+                self.nominal(vp, theta0, steps, |t, theta, w| {
                     p.v = p.v.max(w.v.abs());
                     p.omega = p.omega.max(w.omega.abs());
-                    // the differences of the steps' commands, but those from and to rest
-                    if (2..steps).contains(&k) {
-                        p.a = p.a.max((w.v - previous.v).abs() / h);
-                        p.alpha = p.alpha.max((w.omega - previous.omega).abs() / h);
+                    if (1..steps).contains(&k) {
+                        let at = |d: f64| vp.inverse(theta + d * w.omega, self.at(t + d).1);
+                        let (before, after) = (at(-dt), at(dt));
+                        p.a = p.a.max((after.v - before.v).abs() / (2.0 * dt));
+                        p.alpha = p.alpha.max((after.omega - before.omega).abs() / (2.0 * dt));
                     }
                     k += 1;
-                    previous = w;
                 });
             }
         }
