@@ -3,7 +3,7 @@
 
 use posereg::parameters::table::{Param, REGULATOR};
 use posereg::planning::error::Error as PlanError;
-use posereg::robot::command::Limits;
+use posereg::robot::limits::Limits;
 use posereg::robot::plant::Disturbance;
 use posereg::{plan, simulate, Config, DirectionMode, Gains, Options, PlannerKind, Pose, Scenario, Target};
 use posereg::{Error, Parameter};
@@ -168,14 +168,15 @@ fn the_limits_choose_among_the_candidates_not_only_check_the_chosen_one() {
         let free = Config { goal, planner: Options { kind, ..Options::default() }, ..Config::default() };
         let best = plan(start, &free, 0.0).unwrap();
         let vp = posereg::robot::virtual_point::VirtualPoint { l: free.l, direction: best.chosen.spec.pass };
-        let omega_peak = best.reference.peaks(&vp, start.theta, 200).omega;
+        let omega_peak = best.reference.peaks(&vp, start.theta, 200, &free.wheels).omega;
         let mut limited = free;
         limited.planner.limits.omega_max = omega_peak * 0.9;
         match plan(start, &limited, 0.0) {
             Ok(p) => {
                 let vp = posereg::robot::virtual_point::VirtualPoint { l: free.l, direction: p.chosen.spec.pass };
                 assert!(
-                    p.reference.peaks(&vp, start.theta, 200).omega <= limited.planner.limits.omega_max * (1.0 + 1e-12)
+                    p.reference.peaks(&vp, start.theta, 200, &free.wheels).omega
+                        <= limited.planner.limits.omega_max * (1.0 + 1e-12)
                 );
                 assert_ne!(p.selected, best.selected, "{kind:?}: another candidate");
             }

@@ -9,7 +9,8 @@ use posereg::planning::error::Error as PlanError;
 use posereg::planning::options::PLAN_SHARE;
 use posereg::planning::planner::NOMINAL_STEPS;
 use posereg::planning::reference::{Reference, Shape};
-use posereg::robot::command::{Bound, Command, Limits};
+use posereg::robot::command::Command;
+use posereg::robot::limits::{Bound, Limits};
 use posereg::robot::virtual_point::VirtualPoint;
 use posereg::runtime::sim::Record;
 use posereg::{plan, simulate, Candidate, Config, ControllerKind, Error, GainSet, Gains, Options, PlannerKind, Pose};
@@ -39,7 +40,10 @@ fn the_peaks_are_resolved() {
                 };
                 let r = Reference { curve: c.curve, shape, ..p.reference };
                 let vp = VirtualPoint { l: config.l, direction: c.spec.pass };
-                let (coarse, fine) = (r.peaks(&vp, start.theta, NOMINAL_STEPS), r.peaks(&vp, start.theta, 4000));
+                let (coarse, fine) = (
+                    r.peaks(&vp, start.theta, NOMINAL_STEPS, &config.wheels),
+                    r.peaks(&vp, start.theta, 4000, &config.wheels),
+                );
                 let close = |a: f64, b: f64| (a - b).abs() <= 0.01 * b;
                 assert!(close(coarse.v, fine.v), "{kind:?} {:?}: v {coarse:?} vs {fine:?}", c.spec);
                 assert!(close(coarse.omega, fine.omega), "{kind:?} {:?}: omega {coarse:?} vs {fine:?}", c.spec);
@@ -56,7 +60,7 @@ fn the_peaks_are_resolved() {
 
 /// Limits the paper's scenario hits (the first seconds' corrections, at tau = 30 s) but
 /// whose plan the planner accepts.
-const TIGHT: Limits = Limits { v_max: 0.3, omega_max: 1.0, a_max: 0.5, alpha_max: 3.0 };
+const TIGHT: Limits = Limits { v_max: 0.3, omega_max: 1.0, a_max: 0.5, alpha_max: 3.0, wheel_speed_max: 0.0 };
 
 /// The paper's scenario with `limits` told to the regulator and the same saturation in
 /// the plant.
@@ -74,6 +78,24 @@ fn within(limits: &Limits, a: Option<(Command, f64)>, b: Command) -> bool {
     let le = |x: f64, max: f64| max == 0.0 || x.abs() <= max * (1.0 + 1e-12);
     let rates = a.is_none_or(|(a, h)| le(b.v - a.v, limits.a_max * h) && le(b.omega - a.omega, limits.alpha_max * h));
     le(b.v, limits.v_max) && le(b.omega, limits.omega_max) && rates
+}
+
+/// Whether `w` keeps the wheel-speed limit on the regulator's wheels (to rounding).
+fn on_wheels(limits: &Limits, config: &Config, w: Command) -> bool {
+    limits.wheel_speed_max == 0.0 || config.wheels.fastest(w) <= limits.wheel_speed_max * (1.0 + 1e-12)
+}
+
+#[test]
+fn a_regulator_told_the_wheel_limit_reaches_the_goal_within_it() {
+    // the plant's wheels (the Pioneer 3-DX's, the regulator's default) at 3 rad/s: the
+    // unaware regulator ends 0.74 m and 4.4 deg off (its commands up to 7.8 m/s)
+    let mut s = Scenario::default();
+    s.plant.actuators.wheel_speed_max = 3.0;
+    s.config.planner.limits.wheel_speed_max = 3.0;
+    let out = simulate(&s).unwrap();
+    assert!(out.trajectory.iter().all(|r| on_wheels(&s.config.planner.limits, &s.config, r.command)));
+    let end = out.summary.end;
+    assert!(end.position < 5e-3 && end.heading.abs() < 1f64.to_radians(), "{end:?}");
 }
 
 #[test]
@@ -107,7 +129,7 @@ fn held_integrals_reach_the_goal_at_the_limits() {
 #[test]
 fn limits_that_never_bind_change_nothing_and_the_disturbance_is_rejected() {
     let free = simulate(&Scenario::default()).unwrap();
-    let wide = Limits { v_max: 5.0, omega_max: 10.0, a_max: 50.0, alpha_max: 500.0 };
+    let wide = Limits { v_max: 5.0, omega_max: 10.0, a_max: 50.0, alpha_max: 500.0, wheel_speed_max: 100.0 };
     let bounded =
         simulate(&Scenario { config: limited(Gains::PAPER_PIC, wide).config, ..Scenario::default() }).unwrap();
     assert_eq!(free.trajectory, bounded.trajectory);
@@ -133,7 +155,7 @@ fn the_planner_refuses_accelerations_over_the_limits_and_names_them() {
             // within the planner's share of the limit
             let p = at(1.001).unwrap_or_else(|e| panic!("{kind:?} {bound:?}: {e}"));
             let vp = VirtualPoint { l: config.l, direction: p.chosen.spec.pass };
-            let peaks = p.reference.peaks(&vp, start.theta, NOMINAL_STEPS);
+            let peaks = p.reference.peaks(&vp, start.theta, NOMINAL_STEPS, &config.wheels);
             let peak = if bound == Bound::A { peaks.a } else { peaks.alpha };
             assert!(
                 peak <= PLAN_SHARE * limits.of(bound) && peak > 0.99 * PLAN_SHARE * limits.of(bound) / 1.001f64.powi(2)
@@ -149,8 +171,9 @@ proptest! {
     fn commands_keep_the_limits_anywhere(
         x in -4.0..4.0f64, y in -4.0..4.0f64, theta in -PI..PI, t in -1.0..35.0f64, h in 1e-3..0.1f64,
         stc in any::<bool>(), v_max in 0.0..2.0f64, omega_max in 0.0..5.0f64, a_max in 0.0..5.0f64, alpha_max in 0.0..20.0f64,
+        wheel_speed_max in 0.0..20.0f64,
     ) {
-        let limits = Limits { v_max, omega_max, a_max, alpha_max };
+        let limits = Limits { v_max, omega_max, a_max, alpha_max, wheel_speed_max };
         let gains = if stc { Gains::PAPER_STC } else { Gains::PAPER_PIC };
         let mut config = Config::default();
         config.set_gains(gains);
@@ -159,11 +182,12 @@ proptest! {
         let mut regulator = Regulator::new(&config, &p);
         let first = regulator.track(t, &Pose::new(x, y, theta));
         let w0 = regulator.command(&first);
-        prop_assert!(within(&limits, None, w0));
+        prop_assert!(within(&limits, None, w0) && on_wheels(&limits, &config, w0));
         regulator.advance(&first, h);
         let next = regulator.track(t + h, &Pose::new(y, x, -theta));
         let w1 = regulator.command(&next);
         prop_assert_eq!(regulator.command(&next), w1);
         prop_assert!(within(&limits, Some((w0, h)), w1), "{:?} after {:?}", w1, w0);
+        prop_assert!(on_wheels(&limits, &config, w1));
     }
 }

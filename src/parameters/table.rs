@@ -177,6 +177,9 @@ parameters! {
             "Limit of |dv/dt|: the commands change within it per step, the plan within 80 %, 0 = none";
         OmegaRateMax "alpha_max": real("rad/s2", LIMIT) = planner.limits.alpha_max,
             "Limit of |d omega/dt|: the commands change within it per step, the plan within 80 %, 0 = none";
+        WheelSpeedLimit "wheel_speed_max": real("rad/s", LIMIT) = planner.limits.wheel_speed_max,
+            "Limit of both wheel speeds (v and omega scaled together): the commands keep within it, the plan \
+             within 80 %, 0 = none";
     }
     /// The measured pose PoseRegulator plans from and tracks with (its inputs).
     MEASURED_POSE: Pose {

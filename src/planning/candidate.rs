@@ -4,7 +4,7 @@
 use crate::numerics::geometry::Direction;
 use crate::numerics::math;
 use crate::planning::path::{Bends, Curve, Family, Singularity};
-use crate::robot::command::Bound;
+use crate::robot::limits::Bound;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 

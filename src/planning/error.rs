@@ -2,7 +2,7 @@
 //! to change.
 
 use crate::planning::options::PLAN_SHARE;
-use crate::robot::command::Bound;
+use crate::robot::limits::Bound;
 use std::fmt;
 
 /// Why no plan could be made.

@@ -3,7 +3,8 @@
 
 use crate::numerics::geometry::{u, Direction, Pose, Vec2};
 use crate::planning::reference::TimeLaw;
-use crate::robot::command::Limits;
+use crate::robot::limits::Limits;
+use crate::robot::wheels::Wheels;
 use serde::{Deserialize, Serialize};
 
 /// Which motion directions the planner may use.
@@ -94,6 +95,8 @@ pub struct Request {
     pub t0: f64,
     pub options: Options,
     pub follower: Follower,
+    /// The wheels of the wheel-speed limit.
+    pub wheels: Wheels,
 }
 
 /// The controlled point's goal z_f for direction s (METHOD.md section 9).

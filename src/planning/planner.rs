@@ -9,7 +9,8 @@ use crate::planning::error::Error;
 use crate::planning::options::{point_goal, DirectionMode, Follower, Options, PlannerKind, Request, PLAN_SHARE};
 use crate::planning::path::{Curve, Family};
 use crate::planning::reference::{Reference, Shape};
-use crate::robot::command::{limit, Bound};
+use crate::robot::command::limit;
+use crate::robot::limits::Bound;
 use crate::robot::virtual_point::VirtualPoint;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -134,13 +135,15 @@ impl Task {
         }
         let limits = self.options().limits;
         let vp = VirtualPoint { l: self.request.l, direction: pass };
-        let peaks = self.reference(curve, pass).peaks(&vp, self.request.start.theta, NOMINAL_STEPS);
+        let (theta0, wheels) = (self.request.start.theta, &self.request.wheels);
+        let peaks = self.reference(curve, pass).peaks(&vp, theta0, NOMINAL_STEPS, wheels);
         let over = |bound: Bound, peak: f64| limit(limits.of(bound)).map_or(0.0, |m| peak / (PLAN_SHARE * m));
         let (worst, bound) = [
             (over(Bound::V, peaks.v), Bound::V),
             (over(Bound::Omega, peaks.omega), Bound::Omega),
             (over(Bound::A, peaks.a).sqrt(), Bound::A),
             (over(Bound::Alpha, peaks.alpha).sqrt(), Bound::Alpha),
+            (over(Bound::Wheel, peaks.wheel), Bound::Wheel),
         ]
         .into_iter()
         .fold((0.0, Bound::V), |best, next| if next.0 > best.0 { next } else { best });

@@ -10,6 +10,7 @@ use crate::numerics::peak::peak;
 use crate::planning::path::Curve;
 use crate::robot::command::Command;
 use crate::robot::virtual_point::VirtualPoint;
+use crate::robot::wheels::Wheels;
 use serde::{Deserialize, Serialize};
 
 /// How the path parameter sigma advances with normalised time r = (t - t0)/tau.
@@ -48,14 +49,15 @@ pub enum Shape {
     ReferenceRobot,
 }
 
-/// The peaks of a nominal motion: |v| (m/s), |omega| (rad/s), |dv/dt| (m/s^2) and
-/// |d omega/dt| (rad/s^2).
+/// The peaks of a nominal motion: |v| (m/s), |omega| (rad/s), |dv/dt| (m/s^2),
+/// |d omega/dt| (rad/s^2) and the faster wheel's speed (rad/s).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Peaks {
     pub v: f64,
     pub omega: f64,
     pub a: f64,
     pub alpha: f64,
+    pub wheel: f64,
 }
 
 /// A planned path run in time.
@@ -125,11 +127,11 @@ impl Reference {
     /// |P'| sigma', omega = kappa v, and their rates by central differences: steps / 4
     /// samples refined around their local maxima), for the controlled point of the zero
     /// dynamics from heading `theta0` (RK4, `steps` steps, the rates at each by central
-    /// differences along the motion). The speeds scale with 1 / tau, the rates with
+    /// differences along the motion). The speeds (and the wheels') scale with 1 / tau, the rates with
     /// 1 / tau^2. The rates are taken inside (t0, t0 + tau): the linear time law's steps
     /// from and to rest there are jumps no rate limit fits (the regulator's rate limit
     /// smooths them).
-    pub fn peaks(&self, vp: &VirtualPoint, theta0: f64, steps: usize) -> Peaks {
+    pub fn peaks(&self, vp: &VirtualPoint, theta0: f64, steps: usize, wheels: &Wheels) -> Peaks {
         let mut p = Peaks::default();
         match self.shape {
             Shape::Axle { .. } | Shape::ReferenceRobot => {
@@ -151,6 +153,7 @@ impl Reference {
                 p.omega = peak(|r| w(r).omega.abs(), samples);
                 p.a = peak(|r| rate(r).v.abs(), samples);
                 p.alpha = peak(|r| rate(r).omega.abs(), samples);
+                p.wheel = peak(|r| wheels.fastest(w(r)), samples);
             }
             Shape::ControlledPoint => {
                 // the rates along the motion, by central differences over 2 dt
@@ -159,6 +162,7 @@ impl Reference {
                 self.nominal(vp, theta0, steps, |t, theta, w| {
                     p.v = p.v.max(w.v.abs());
                     p.omega = p.omega.max(w.omega.abs());
+                    p.wheel = p.wheel.max(wheels.fastest(w));
                     if (1..steps).contains(&k) {
                         let at = |d: f64| vp.inverse(theta + d * w.omega, self.at(t + d).1);
                         let (before, after) = (at(-dt), at(dt));

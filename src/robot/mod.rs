@@ -4,6 +4,7 @@
 
 pub mod actuators;
 pub mod command;
+pub mod limits;
 pub mod plant;
 pub mod sensor;
 pub mod virtual_point;

@@ -36,12 +36,17 @@ impl Wheels {
         Command { v: 0.5 * self.radius * (s.right + s.left), omega: self.radius * (s.right - s.left) / self.track }
     }
 
+    /// The faster wheel's speed |v| / radius + |omega| track / (2 radius) (rad/s).
+    pub fn fastest(&self, w: Command) -> f64 {
+        let s = self.speeds(w);
+        s.left.abs().max(s.right.abs())
+    }
+
     /// `w` scaled down so that neither wheel turns faster than `max` (rad/s): both wheel
     /// speeds by the same factor, which keeps the path's curvature v / omega, and so the
     /// direction of travel and of turning.
     pub fn limit(&self, w: Command, max: f64) -> Command {
-        let s = self.speeds(w);
-        let fastest = s.left.abs().max(s.right.abs());
+        let fastest = self.fastest(w);
         match fastest > max {
             true => {
                 let k = max / fastest;

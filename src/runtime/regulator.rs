@@ -11,7 +11,8 @@ use crate::planning::error::Error;
 use crate::planning::options::{Follower, Options, PlannerKind, Request, Target};
 use crate::planning::planner::{plan, Plan};
 use crate::planning::reference::Reference;
-use crate::robot::command::{Command, Limited, Limits};
+use crate::robot::command::Command;
+use crate::robot::limits::{Limited, Limits};
 use crate::robot::virtual_point::VirtualPoint;
 use crate::robot::wheels::Wheels;
 use serde::{Deserialize, Serialize};
@@ -29,7 +30,8 @@ pub struct Config {
     pub tau: f64,
     pub goal: Pose,
     pub planner: Options,
-    /// The wheels the commands are also given for (as wheel speeds).
+    /// The wheels the commands are also given for (as wheel speeds), and of the
+    /// wheel-speed limit.
     pub wheels: Wheels,
 }
 
@@ -65,7 +67,8 @@ impl Config {
             true => Follower::VirtualPoint,
             false => Follower::ReferenceRobot,
         };
-        Request { start, goal: self.goal, l: self.l, tau: self.tau, t0, options: self.planner, follower }
+        let wheels = self.wheels;
+        Request { start, goal: self.goal, l: self.l, tau: self.tau, t0, options: self.planner, follower, wheels }
     }
 }
 
@@ -108,6 +111,8 @@ pub struct Regulator {
     controller: Controller,
     target: Target,
     limits: Limits,
+    /// The wheels of the wheel-speed limit.
+    wheels: Wheels,
     /// The last command and the step after it (s), which the rate limits start from;
     /// `None` until the first step (and always without limits).
     previous: Option<(Command, f64)>,
@@ -143,6 +148,7 @@ impl Regulator {
                 _ => Target::Axle,
             },
             limits: config.planner.limits,
+            wheels: config.wheels,
             previous: None,
         }
     }
@@ -184,7 +190,7 @@ impl Regulator {
     fn limited(&self, tracking: &Tracking) -> Limited {
         let w = self.controller.output(&self.point, &tracking.sample);
         match self.limits.any() {
-            true => self.limits.apply(w, self.previous),
+            true => self.limits.apply(w, self.previous, &self.wheels),
             false => Limited { command: w, active: false },
         }
     }

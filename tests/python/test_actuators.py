@@ -50,13 +50,13 @@ def test_wheel_speeds_give_back_the_commands():
 
 def test_an_unscoped_wheel_name_sets_both_fmus_in_the_cli():
     def final(*args):
-        out = subprocess.run([str(POSEREG), "simulate", "wheel_speed_max=5", *args], capture_output=True, text=True,
-                             check=True)
+        out = subprocess.run([str(POSEREG), "simulate", "plant.wheel_speed_max=5", *args], capture_output=True,
+                             text=True, check=True)
         return json.loads(out.stdout)["final_pose"]
 
     both = final("regulator.wheel_radius=0.05", "plant.wheel_radius=0.05")
     assert final("wheel_radius=0.05") == both
-    assert final("plant.wheel_radius=0.05") == both, "the regulator's wheels change no command"
+    assert final("plant.wheel_radius=0.05") == both, "without its own wheel limit the regulator's wheels change no command"
     assert final() != both, "the plant's wheels set its wheel-speed limit"
 
 
