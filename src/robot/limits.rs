@@ -76,13 +76,13 @@ impl Limits {
         }
     }
 
-    /// `w` within the limits on `wheels`, `previous` the last command and the step since (s): none at
-    /// the first communication point, where only the speed limits apply. Both limits
-    /// scale, never clip: the speeds `w` towards zero and the change from `previous`
-    /// by one factor each, which keeps the direction of w and of its change in the (v,
-    /// omega) plane, and so of the controlled point's velocity z' = M w. The result is
-    /// within both: `previous` and the speed-limited w are within the speed limits, and
-    /// so is every point between them.
+    /// `w` within the limits on `wheels`; `previous` is the last command and the step
+    /// since (s), none at the first communication point, where only the speed limits
+    /// (v, omega, wheels) apply. Both kinds scale, never clip: the speeds `w` towards
+    /// zero and the change from `previous` by one factor each, which keeps the direction
+    /// of w and of its change in the (v, omega) plane, and so of the controlled point's
+    /// velocity z' = M w. The result is within both: `previous` and the speed-limited w
+    /// are within the speed limits, a convex set, and so is every point between them.
     pub fn apply(&self, w: Command, previous: Option<(Command, f64)>, wheels: &Wheels) -> Limited {
         let k = factor(w.v, self.v_max).min(factor(w.omega, self.omega_max));
         let k = k.min(factor(wheels.fastest(w), self.wheel_speed_max));
