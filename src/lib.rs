@@ -35,5 +35,5 @@ pub use planning::reference::TimeLaw;
 pub use robot::command::Command;
 pub use robot::plant::{Disturbance, Motion, Unicycle, PAPER_START};
 pub use robot::sensor::{Reading, Sampler, Sensor};
-pub use runtime::regulator::{Config, Regulator};
+pub use runtime::regulator::{Config, Regulator, Replanning};
 pub use runtime::sim::{Outcome, Push, Scenario};

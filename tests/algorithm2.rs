@@ -48,7 +48,7 @@ fn check(start: Pose, theta_f: f64, target: Target) -> Result<(usize, usize, f64
             direction: pass,
             t0: 0.0,
             tau: 30.0,
-            law: TimeLaw::Quintic,
+            law: TimeLaw::Quintic.into(),
         };
         let theta_end = reference.nominal(&VirtualPoint { l: L, direction: pass }, start.theta, 4000, |_, _, _| {});
         let off = wrap(theta_end - theta_f).to_degrees();

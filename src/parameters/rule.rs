@@ -59,6 +59,10 @@ impl Rule {
     pub const ANGLE_BIAS: Rule = Rule::closed(-180.0 * DEG, 180.0 * DEG);
     /// A probability of missing a sample: 1 would never deliver one.
     pub const PROBABILITY: Rule = Rule { min: 0.0, max: 1.0, min_open: false, max_open: true };
+    /// The time between replans (s); 0 means never.
+    pub const REPLAN_PERIOD: Rule = Rule::closed(0.0, 1e7);
+    /// A tracking error that triggers a replan (m); 0 means never.
+    pub const TRACKING_ERROR: Rule = Rule::closed(0.0, 1e3);
     /// A time of the run (s).
     pub const TIME: Rule = Rule::closed(-1e9, 1e9);
     pub const DURATION: Rule = Rule::closed(0.0, 1e9);

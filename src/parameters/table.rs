@@ -172,6 +172,10 @@ parameters! {
         WheelRadius "wheel_radius": real("m", DIMENSION) = wheels.radius, "Wheel radius, for omega_left and omega_right";
         Track "track": real("m", DIMENSION) = wheels.track,
             "Distance between the wheels, for omega_left and omega_right";
+        ReplanPeriod "replan_period": real("s", REPLAN_PERIOD) = replan.period,
+            "Time between replans from the measured pose, 0 = never";
+        ReplanError "replan_error": real("m", TRACKING_ERROR) = replan.error,
+            "Tracking error that triggers a replan, 0 = never";
     }
     /// The measured pose PoseRegulator plans from and tracks with (its inputs).
     MEASURED_POSE: Pose {

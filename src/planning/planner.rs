@@ -8,7 +8,7 @@ use crate::planning::candidate::{heading_exact_cost, Assessed, Candidate, Spec, 
 use crate::planning::error::Error;
 use crate::planning::options::{point_goal, DirectionMode, Follower, Options, PlannerKind, Request};
 use crate::planning::path::{Curve, Family};
-use crate::planning::reference::{Reference, Shape};
+use crate::planning::reference::{Law, Reference, Shape};
 use crate::robot::command::limit;
 use crate::robot::virtual_point::VirtualPoint;
 use serde::{Deserialize, Serialize};
@@ -61,6 +61,9 @@ fn direction_at_goal(curve: &Curve, theta_f: f64) -> Direction {
 struct Task {
     request: Request,
     limited: bool,
+    /// A replan's start speed along the path (m/s): the reference continues it
+    /// (`Law::Continued`); `None` for a plan from rest with the chosen time law.
+    speed: Option<f64>,
 }
 
 impl Task {
@@ -83,7 +86,11 @@ impl Task {
             (PlannerKind::HeadingExact, true) => (goal.position(), Shape::Axle { l }),
         };
         let (t0, tau) = (self.request.t0, self.request.tau);
-        Reference { curve, goal, shape, direction: pass, t0, tau, law: options.time_law }
+        let law = match self.speed {
+            None => Law::Fresh(options.time_law),
+            Some(speed) => Law::continued(speed, curve.derivative(0.0).norm(), tau),
+        };
+        Reference { curve, goal, shape, direction: pass, t0, tau, law }
     }
 
     /// Evaluates one candidate whose shaped point starts at `rel` from its goal.
@@ -143,21 +150,54 @@ impl Task {
         }
     }
 
+    /// Where the shaped point starts relative to its goal, for motion direction `pass`.
+    fn start_offset(&self, pass: Direction) -> Vec2 {
+        let Request { start, goal, l, options, .. } = self.request;
+        match options.kind {
+            PlannerKind::Paper if self.shapes_virtual_point() => {
+                VirtualPoint { l, direction: pass }.point(&start) - point_goal(&goal, l, pass, options.target)
+            }
+            _ => start.position() - goal.position(),
+        }
+    }
+
+    /// For the heading-exact planner, adds to `phis` the cubic's start angle that leaves
+    /// along the robot's heading in `frame` (zero start mismatch), unless it is there.
+    fn add_along(&self, frame: f64, phis: &mut Vec<f64>) {
+        if self.options().kind == PlannerKind::HeadingExact {
+            let along = (self.request.start.theta - frame).rem_euclid(PI);
+            if phis.iter().all(|p| (p - along).abs() > 1e-9) {
+                phis.push(along);
+            }
+        }
+    }
+
+    /// The warm start of a replan: the previous candidate's family in its frame and
+    /// pass, from the new start; for a cubic at the previous phi and one grid step
+    /// either side (wrapped into [0, pi)), and along the heading.
+    fn neighbourhood(&self, previous: &Spec) -> Vec<Candidate> {
+        let rel = self.start_offset(previous.pass);
+        if rel.norm() < ON_GOAL {
+            return Vec::new();
+        }
+        let spec = |phi| Spec { phi, ..*previous };
+        let Some(phi) = previous.phi else { return vec![self.assess(spec(None), rel)] };
+        let step = self.options().phi_step;
+        let mut phis: Vec<f64> = [phi - step, phi, phi + step].iter().map(|p| p.rem_euclid(PI)).collect();
+        self.add_along(previous.frame, &mut phis);
+        phis.into_iter().map(|phi| self.assess(spec(Some(phi)), rel)).collect()
+    }
+
     /// Every candidate of one frame, for the passes of the planner.
     fn frame(&self, frame: f64, candidates: &mut Vec<Candidate>, closest: &mut f64) {
-        let Request { start, goal, l, options, .. } = self.request;
+        let options = self.request.options;
         let passes: &[Direction] = match (options.kind, options.direction_mode) {
             (PlannerKind::HeadingExact, _) | (_, DirectionMode::Forward) => &[Direction::Forward],
             (_, DirectionMode::Auto) => &[Direction::Forward, Direction::Backward],
             (_, DirectionMode::Backward) => &[Direction::Backward],
         };
         for &pass in passes {
-            let rel = match options.kind {
-                PlannerKind::Paper if self.shapes_virtual_point() => {
-                    VirtualPoint { l, direction: pass }.point(&start) - point_goal(&goal, l, pass, options.target)
-                }
-                _ => start.position() - goal.position(),
-            };
+            let rel = self.start_offset(pass);
             *closest = closest.min(rel.norm());
             if rel.norm() < ON_GOAL {
                 continue;
@@ -166,13 +206,7 @@ impl Task {
             add(Family::Qy, None);
             add(Family::Qx, None);
             let mut phis: Vec<f64> = phi_grid(options.phi_step).collect();
-            if options.kind == PlannerKind::HeadingExact {
-                // the cubic that leaves along the robot's heading: zero start mismatch
-                let along = (start.theta - frame).rem_euclid(PI);
-                if phis.iter().all(|p| (p - along).abs() > 1e-9) {
-                    phis.push(along);
-                }
-            }
+            self.add_along(frame, &mut phis);
             for phi in phis {
                 add(Family::Cy, Some(phi));
                 add(Family::Cx, Some(phi));
@@ -185,34 +219,63 @@ impl Task {
 /// only when nothing there is admissible; the heading-exact planner always uses all six.
 /// The request's values are taken as they are: `parameters::plan` checks them first.
 pub fn plan(request: &Request) -> Result<Plan, Error> {
-    let options = &request.options;
-    let limited = limit(options.v_max).is_some() || limit(options.omega_max).is_some();
-    let task = Task { request: *request, limited };
-    let mut candidates = Vec::with_capacity(match options.kind {
-        PlannerKind::Paper => 80,
-        PlannerKind::HeadingExact => FRAMES * 42,
-    });
-    let mut closest = f64::INFINITY;
-    let turned = |k: usize| k as f64 * FRAME_STEP;
-    let first = match options.kind {
-        PlannerKind::Paper => 1,
-        PlannerKind::HeadingExact => FRAMES,
-    };
-    for k in 0..first {
-        task.frame(turned(k), &mut candidates, &mut closest);
-    }
-    if candidates.is_empty() {
-        return Err(Error::StartOnGoal { distance: closest });
-    }
-    if select(&candidates).is_none() {
-        for k in first..FRAMES {
-            task.frame(turned(k), &mut candidates, &mut closest);
+    Task::new(request, None).plan()
+}
+
+/// Replans mid-run: from the request's start (the measured pose) at its t0 (now), with
+/// tau the time left to the arrival, continuing the running reference's path `speed`
+/// (m/s, `Reference::path_speed`) in `Law::Continued`. Warm-started: the previous
+/// candidate's neighbourhood (`Task::neighbourhood`: its family, frame and pass, phi
+/// near the previous phi and along the heading) is assessed first and its best
+/// admissible candidate accepted; only when none is admissible does it fall back to
+/// the full `plan`'s search.
+pub fn replan(request: &Request, previous: &Assessed, speed: f64) -> Result<Plan, Error> {
+    let task = Task::new(request, Some(speed));
+    let warm = task.neighbourhood(&previous.spec);
+    match select(&warm) {
+        Some((selected, chosen)) => {
+            let reference = task.reference(chosen.curve, chosen.spec.pass);
+            Ok(Plan { candidates: warm, selected, chosen, reference })
         }
+        None => task.plan(),
     }
-    let (selected, chosen) =
-        select(&candidates).ok_or_else(|| no_candidate(&candidates, options.length_factor, request.tau))?;
-    let reference = task.reference(chosen.curve, chosen.spec.pass);
-    Ok(Plan { candidates, selected, chosen, reference })
+}
+
+impl Task {
+    fn new(request: &Request, speed: Option<f64>) -> Task {
+        let options = &request.options;
+        let limited = limit(options.v_max).is_some() || limit(options.omega_max).is_some();
+        Task { request: *request, limited, speed }
+    }
+
+    fn plan(&self) -> Result<Plan, Error> {
+        let (request, options) = (&self.request, self.options());
+        let mut candidates = Vec::with_capacity(match options.kind {
+            PlannerKind::Paper => 80,
+            PlannerKind::HeadingExact => FRAMES * 42,
+        });
+        let mut closest = f64::INFINITY;
+        let turned = |k: usize| k as f64 * FRAME_STEP;
+        let first = match options.kind {
+            PlannerKind::Paper => 1,
+            PlannerKind::HeadingExact => FRAMES,
+        };
+        for k in 0..first {
+            self.frame(turned(k), &mut candidates, &mut closest);
+        }
+        if candidates.is_empty() {
+            return Err(Error::StartOnGoal { distance: closest });
+        }
+        if select(&candidates).is_none() {
+            for k in first..FRAMES {
+                self.frame(turned(k), &mut candidates, &mut closest);
+            }
+        }
+        let (selected, chosen) =
+            select(&candidates).ok_or_else(|| no_candidate(&candidates, options.length_factor, request.tau))?;
+        let reference = self.reference(chosen.curve, chosen.spec.pass);
+        Ok(Plan { candidates, selected, chosen, reference })
+    }
 }
 
 /// The least cost among the admissible candidates, ties to the shorter path, and

@@ -35,6 +35,55 @@ impl TimeLaw {
     }
 }
 
+/// How sigma advances with r: the chosen law from rest (a plan), or, after a replan
+/// mid-run, a law that continues the running reference's speed.
+///
+/// Why a law of its own: a replan at t starts a new path from the robot, which is
+/// moving; the chosen laws start at rest, and restarting the quintic would drop the
+/// reference speed to 0 (a jump in v of the whole feedforward). Re-using the old law's
+/// progress fraction on the new path keeps the speed only where the new curve's
+/// parametrisation happens to match the old one's. `Continued` matches it exactly: its
+/// start rate s'(0) = a is the old reference's path speed times the remaining time over
+/// the new path's |P'(0)|, and it ends at rest with zero acceleration at the arrival time
+/// like the quintic: 1 - s(r) = (1 - r)^3 (1 + (3 - a) r), the quartic with these four
+/// conditions. Its rate s'(r) = (1 - r)^2 (a + 4 (3 - a) r) stays >= 0 for a in [0, 4]:
+/// the start rate is clamped there (a > 4 asks to shed more speed than the path left
+/// allows; `Regulator::replan_if_due` replans nowhere near that).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Law {
+    Fresh(TimeLaw),
+    Continued { rate: f64 },
+}
+
+/// The largest start rate of `Law::Continued` that keeps sigma monotone.
+pub const MAX_START_RATE: f64 = 4.0;
+
+impl Law {
+    /// The law that starts with the shaped point moving at `speed` (m/s) along a path
+    /// with |P'(0)| = `start_speed`, arriving `tau` seconds later.
+    pub fn continued(speed: f64, start_speed: f64, tau: f64) -> Law {
+        Law::Continued { rate: (speed * tau / start_speed).clamp(0.0, MAX_START_RATE) }
+    }
+
+    /// (s(r), s'(r)) for r in [0, 1].
+    pub fn eval(self, r: f64) -> (f64, f64) {
+        match self {
+            Law::Fresh(law) => law.eval(r),
+            Law::Continued { rate } => {
+                let (q, b) = (1.0 - r, 3.0 - rate);
+                (1.0 - q * q * q * (1.0 + b * r), q * q * (rate + 4.0 * b * r))
+            }
+        }
+    }
+}
+
+impl From<TimeLaw> for Law {
+    fn from(law: TimeLaw) -> Law {
+        Law::Fresh(law)
+    }
+}
+
 /// Which point the planned curve shapes.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Shape {
@@ -62,7 +111,7 @@ pub struct Reference {
     pub t0: f64,
     /// Arrival time after t0 (s).
     pub tau: f64,
-    pub law: TimeLaw,
+    pub law: Law,
 }
 
 impl Reference {
@@ -93,6 +142,13 @@ impl Reference {
                 (sigma, rate / self.tau)
             }
         }
+    }
+
+    /// The shaped point's speed along its path at t, |P'| sigma' (m/s): what a replan's
+    /// `Law::Continued` starts with.
+    pub fn path_speed(&self, t: f64) -> f64 {
+        let (sigma, rate) = self.progress(t);
+        self.curve.derivative(sigma).norm() * rate
     }
 
     /// (z_d(t), z_d'(t)); before t0 the start at rest, after t0 + tau the goal at rest.
@@ -184,6 +240,22 @@ mod tests {
     }
 
     #[test]
+    fn continued_law_starts_at_its_rate_and_ends_at_rest() {
+        for rate in [0.0, 1.0, 2.5, MAX_START_RATE] {
+            let law = Law::Continued { rate };
+            assert_eq!(law.eval(0.0), (0.0, rate));
+            let (s, ds) = law.eval(1.0);
+            assert!(s == 1.0 && ds == 0.0);
+            let h = 1e-6;
+            for r in [0.1, 0.5, 0.9] {
+                let fd = (law.eval(r + h).0 - law.eval(r - h).0) / (2.0 * h);
+                assert!((fd - law.eval(r).1).abs() < 1e-8 && law.eval(r).1 >= 0.0, "rate {rate} r {r}");
+            }
+        }
+        assert_eq!(Law::continued(1.0, 0.5, 10.0), Law::Continued { rate: MAX_START_RATE });
+    }
+
+    #[test]
     fn derivative_matches_difference_quotient() {
         let curve = Curve::new(crate::planning::path::Family::Cy, Vec2::new(3.0, 2.0), 0.5, 0.3, 0.4).unwrap();
         for (law, shape) in [(TimeLaw::Quintic, Shape::ControlledPoint), (TimeLaw::Linear, Shape::Axle { l: 0.1 })] {
@@ -194,7 +266,7 @@ mod tests {
                 direction: Direction::Forward,
                 t0: 2.0,
                 tau: 30.0,
-                law,
+                law: law.into(),
             };
             for t in [3.0, 10.0, 25.0, 31.5] {
                 let h = 1e-6;

@@ -1,15 +1,15 @@
-//! The pose regulator: a plan made once, then a tracker driving the controlled point
-//! along it (or a baseline of METHOD.md 13: the tracker's reference robot along it, or
-//! the stabiliser, which plans nothing). The FMU and the native simulator both run
-//! exactly this.
+//! The pose regulator: a plan made at the start, then a tracker driving the controlled
+//! point along it (or a baseline of METHOD.md 13: the tracker's reference robot along
+//! it, or the stabiliser, which plans nothing), optionally replanned from the measured
+//! pose mid-run (`Replanning`). The FMU and the native simulator both run exactly this.
 
 use crate::control::controller::{Controller, ControllerKind, GainSet, Gains};
 use crate::control::sample::Sample;
 use crate::numerics::geometry::{frame, Direction, Pose, Vec2};
 use crate::planning::candidate::Assessed;
 use crate::planning::error::Error;
-use crate::planning::options::{Follower, Options, PlannerKind, Request, Target};
-use crate::planning::planner::{plan, Plan};
+use crate::planning::options::{DirectionMode, Follower, Options, PlannerKind, Request, Target};
+use crate::planning::planner::{plan, replan, Plan};
 use crate::planning::reference::Reference;
 use crate::robot::command::Command;
 use crate::robot::virtual_point::VirtualPoint;
@@ -31,6 +31,52 @@ pub struct Config {
     pub planner: Options,
     /// The wheels the commands are also given for (as wheel speeds).
     pub wheels: Wheels,
+    pub replan: Replanning,
+}
+
+/// When the regulator replans from the measured pose (`Regulator::replan_if_due`);
+/// `Default`: never.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Replanning {
+    /// Time from one plan to the next (s); 0: never on time.
+    pub period: f64,
+    /// A tracking error |z - z_d| beyond this replans (m); 0: never on error.
+    pub error: f64,
+}
+
+impl Replanning {
+    fn is_off(&self) -> bool {
+        self.period == 0.0 && self.error == 0.0
+    }
+}
+
+/// No replan in the last FINAL_WINDOW tau before the arrival, nor with the axle within
+/// FINAL_DISTANCE l of the goal: the end of the path must be tracked, not chased (a
+/// fresh path has little time to settle the heading on), and a path planned that close
+/// to the goal is near-singular (its candidates bend like 1 / distance).
+pub const FINAL_WINDOW: f64 = 0.2;
+pub const FINAL_DISTANCE: f64 = 5.0;
+/// The least time (s) between an error-triggered replan and the attempt before it: a
+/// failed attempt is not retried at every step while the error stays large.
+pub const ERROR_SPACING: f64 = 0.5;
+
+/// What triggered a replan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Cause {
+    /// `Replanning::period` elapsed since the last plan.
+    Period,
+    /// The tracking error exceeded `Replanning::error`.
+    Error,
+}
+
+/// A replan the regulator attempted: why, the tracking error |z - z_d| (m) it started
+/// from, and the new plan (its candidates those the replan assessed) or why none was
+/// made (the current plan was kept).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Attempt {
+    pub cause: Cause,
+    pub error: f64,
+    pub plan: Result<Plan, Error>,
 }
 
 impl Default for Config {
@@ -43,6 +89,7 @@ impl Default for Config {
             goal: Pose::default(),
             planner: Options::default(),
             wheels: Wheels::PIONEER_3DX,
+            replan: Replanning::default(),
         }
     }
 }
@@ -107,6 +154,8 @@ pub struct Regulator {
     point: VirtualPoint,
     controller: Controller,
     target: Target,
+    /// When the last plan was made or a replan attempted (s).
+    planned_at: f64,
 }
 
 impl Regulator {
@@ -138,7 +187,60 @@ impl Regulator {
                 (PlannerKind::Paper, true) => config.planner.target,
                 _ => Target::Axle,
             },
+            planned_at: plan.map_or(0.0, |p| p.reference.t0),
         }
+    }
+
+    /// Replans from `pose` at `t` when it is due: `config.replan.period` elapsed since the
+    /// last plan, or the tracking error |z - z_d| exceeds `config.replan.error` (at least
+    /// ERROR_SPACING after the last attempt); never in the final window (FINAL_WINDOW,
+    /// FINAL_DISTANCE), nor for the stabiliser. `None` when no replan was due, else the
+    /// attempt.
+    ///
+    /// The new plan (`planner::replan`) runs from the pose at t to the same goal at the
+    /// same arrival time, in the same motion direction (a flip mid-run would be a cusp),
+    /// continuing the reference's speed (`reference::Law::Continued`). Its path starts
+    /// where the robot is, so the tracking error drops to about 0 (exactly 0 with the
+    /// heading-exact planner's zero-mismatch cubic) and the commands change only by the
+    /// error correction they no longer need. The controller's integral states are kept:
+    /// PIC's xi estimates the disturbance, which a new path does not change. A failed
+    /// replan (no admissible candidate) keeps the current plan: the run goes on, the
+    /// error is the caller's to log.
+    pub fn replan_if_due(&mut self, config: &Config, t: f64, pose: &Pose) -> Option<Attempt> {
+        if config.replan.is_off() {
+            return None;
+        }
+        let Guide::Path { reference, path } = &self.guide else { return None };
+        let arrival = reference.t0 + reference.tau;
+        let near = (pose.position() - config.goal.position()).norm() < FINAL_DISTANCE * config.l;
+        if arrival - t < FINAL_WINDOW * config.tau || near {
+            return None;
+        }
+        let Replanning { period, error } = config.replan;
+        let since = t - self.planned_at;
+        let tracking = self.track(t, pose);
+        let e = (tracking.z - tracking.z_d).norm();
+        // the relative margin makes sampled times like 0.9999999 s count as 1 s
+        let cause = if period > 0.0 && since >= period * (1.0 - 1e-9) {
+            Cause::Period
+        } else if error > 0.0 && e > error && since >= ERROR_SPACING {
+            Cause::Error
+        } else {
+            return None;
+        };
+        self.planned_at = t;
+        let direction_mode = match self.point.direction {
+            Direction::Forward => DirectionMode::Forward,
+            Direction::Backward => DirectionMode::Backward,
+        };
+        let mut request = config.request(*pose, t);
+        request.tau = arrival - t;
+        request.options.direction_mode = direction_mode;
+        let plan = replan(&request, path, reference.path_speed(t));
+        if let Ok(plan) = &plan {
+            self.guide = Guide::Path { reference: plan.reference, path: plan.chosen };
+        }
+        Some(Attempt { cause, error: e, plan })
     }
 
     /// The tracking quantities at `t`: for PIC and STC of the controlled point and

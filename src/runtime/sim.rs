@@ -8,7 +8,7 @@ use crate::planning::error::Error;
 use crate::planning::planner::Plan;
 use crate::robot::command::Command;
 use crate::robot::plant::{Motion, Unicycle, PAPER_START};
-use crate::runtime::regulator::{Config, Regulator};
+use crate::runtime::regulator::{Cause, Config, Regulator};
 use serde::{Deserialize, Serialize};
 
 /// A world-frame push velocity added to the position rates over [start, start + duration).
@@ -94,6 +94,22 @@ pub struct Summary {
     pub max_error: f64,
     /// The chosen path; `None` for the stabiliser.
     pub path: Option<Assessed>,
+    /// How many replans were made (`Outcome::replans`); left out of the JSON when none.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub replans: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
+}
+
+/// A replan the loop attempted at `t`: the new path, or `None` when none was admissible
+/// and the plan was kept.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Replan {
+    pub t: f64,
+    pub cause: Cause,
+    pub path: Option<Assessed>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -102,6 +118,8 @@ pub struct Outcome {
     pub plan: Option<Plan>,
     pub trajectory: Vec<Record>,
     pub summary: Summary,
+    /// Every replan attempted (`Regulator::replan_if_due`), in time order.
+    pub replans: Vec<Replan>,
 }
 
 impl Scenario {
@@ -116,7 +134,7 @@ impl Scenario {
 }
 
 /// Runs the scenario: plans at t0 from the start pose (unless the controller needs no
-/// plan), then closes the loop. The values are taken as they are: `parameters::simulate`
+/// plan), then closes the loop, replanning at each sample when it is due. The values are taken as they are: `parameters::simulate`
 /// checks them first (a scenario of at least one step, every value within its rule).
 pub fn run(scenario: &Scenario) -> Result<Outcome, Error> {
     let steps = scenario.steps() as usize;
@@ -125,9 +143,13 @@ pub fn run(scenario: &Scenario) -> Result<Outcome, Error> {
     // the robot starts at rest (what the actuators deliver is part of the plant's state)
     let mut motion = Motion::at_rest(scenario.start);
     let mut trajectory = Vec::with_capacity(steps + 1);
+    let mut replans = Vec::new();
     for k in 0..=steps {
         let t = scenario.start_time + k as f64 * h;
         let pose = motion.pose;
+        if let Some(attempt) = regulator.replan_if_due(&scenario.config, t, &pose) {
+            replans.push(Replan { t, cause: attempt.cause, path: attempt.plan.ok().map(|p| p.chosen) });
+        }
         let tracking = regulator.track(t, &pose);
         let command = regulator.command(&tracking);
         let e = tracking.sample.e;
@@ -137,8 +159,8 @@ pub fn run(scenario: &Scenario) -> Result<Outcome, Error> {
             regulator.advance(&tracking, h);
         }
     }
-    let summary = summarize(scenario, &regulator, &trajectory);
-    Ok(Outcome { plan, trajectory, summary })
+    let summary = Summary { replans: replans.len(), ..summarize(scenario, &regulator, &trajectory) };
+    Ok(Outcome { plan, trajectory, summary, replans })
 }
 
 fn summarize(scenario: &Scenario, regulator: &Regulator, trajectory: &[Record]) -> Summary {
@@ -161,5 +183,6 @@ fn summarize(scenario: &Scenario, regulator: &Regulator, trajectory: &[Record]) 
         mse: during.iter().sum::<f64>() / during.len() as f64,
         max_error: trajectory.iter().map(|r| r.e.norm()).fold(0.0, f64::max),
         path: regulator.path().copied(),
+        replans: 0,
     }
 }
