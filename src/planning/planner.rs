@@ -8,7 +8,7 @@ use crate::planning::candidate::{heading_exact_cost, Assessed, Candidate, Spec, 
 use crate::planning::error::Error;
 use crate::planning::options::{point_goal, DirectionMode, Follower, Options, PlannerKind, Request};
 use crate::planning::path::{Curve, Family};
-use crate::planning::reference::{Law, Reference, Shape};
+use crate::planning::reference::{Continuation, Law, Reference, Shape};
 use crate::robot::command::limit;
 use crate::robot::virtual_point::VirtualPoint;
 use serde::{Deserialize, Serialize};
@@ -61,9 +61,9 @@ fn direction_at_goal(curve: &Curve, theta_f: f64) -> Direction {
 struct Task {
     request: Request,
     limited: bool,
-    /// A replan's start speed along the path (m/s): the reference continues it
-    /// (`Law::Continued`); `None` for a plan from rest with the chosen time law.
-    speed: Option<f64>,
+    /// The motion a replan's reference continues (`Law::Continued`); `None` for a plan
+    /// from rest with the chosen time law.
+    from: Option<Continuation>,
 }
 
 impl Task {
@@ -86,9 +86,9 @@ impl Task {
             (PlannerKind::HeadingExact, true) => (goal.position(), Shape::Axle { l }),
         };
         let (t0, tau) = (self.request.t0, self.request.tau);
-        let law = match self.speed {
+        let law = match &self.from {
             None => Law::Fresh(options.time_law),
-            Some(speed) => Law::continued(speed, curve.derivative(0.0).norm(), tau),
+            Some(from) => Law::continuing(from, &curve, tau),
         };
         Reference { curve, goal, shape, direction: pass, t0, tau, law }
     }
@@ -223,14 +223,14 @@ pub fn plan(request: &Request) -> Result<Plan, Error> {
 }
 
 /// Replans mid-run: from the request's start (the measured pose) at its t0 (now), with
-/// tau the time left to the arrival, continuing the running reference's path `speed`
-/// (m/s, `Reference::path_speed`) in `Law::Continued`. Warm-started: the previous
+/// tau the time left to the arrival, continuing the running reference's motion `from`
+/// (`Reference::continuation`) in `Law::Continued`. Warm-started: the previous
 /// candidate's neighbourhood (`Task::neighbourhood`: its family, frame and pass, phi
 /// near the previous phi and along the heading) is assessed first and its best
 /// admissible candidate accepted; only when none is admissible does it fall back to
 /// the full `plan`'s search.
-pub fn replan(request: &Request, previous: &Assessed, speed: f64) -> Result<Plan, Error> {
-    let task = Task::new(request, Some(speed));
+pub fn replan(request: &Request, previous: &Assessed, from: &Continuation) -> Result<Plan, Error> {
+    let task = Task::new(request, Some(*from));
     let warm = task.neighbourhood(&previous.spec);
     match select(&warm) {
         Some((selected, chosen)) => {
@@ -242,10 +242,10 @@ pub fn replan(request: &Request, previous: &Assessed, speed: f64) -> Result<Plan
 }
 
 impl Task {
-    fn new(request: &Request, speed: Option<f64>) -> Task {
+    fn new(request: &Request, from: Option<Continuation>) -> Task {
         let options = &request.options;
         let limited = limit(options.v_max).is_some() || limit(options.omega_max).is_some();
-        Task { request: *request, limited, speed }
+        Task { request: *request, limited, from }
     }
 
     fn plan(&self) -> Result<Plan, Error> {

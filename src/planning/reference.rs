@@ -35,44 +35,92 @@ impl TimeLaw {
     }
 }
 
+/// The motion along its path a replan continues: the shaped point's speed |P'| sigma'
+/// (m/s) and its rate of change (m/s^2).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Continuation {
+    pub speed: f64,
+    pub acceleration: f64,
+}
+
 /// How sigma advances with r: the chosen law from rest (a plan), or, after a replan
-/// mid-run, a law that continues the running reference's speed.
+/// mid-run, a law that continues the running reference's motion.
 ///
 /// Why a law of its own: a replan at t starts a new path from the robot, which is
 /// moving; the chosen laws start at rest, and restarting the quintic would drop the
 /// reference speed to 0 (a jump in v of the whole feedforward). Re-using the old law's
 /// progress fraction on the new path keeps the speed only where the new curve's
-/// parametrisation happens to match the old one's. `Continued` matches it exactly: its
-/// start rate s'(0) = a is the old reference's path speed times the remaining time over
-/// the new path's |P'(0)|, and it ends at rest with zero acceleration at the arrival time
-/// like the quintic: 1 - s(r) = (1 - r)^3 (1 + (3 - a) r), the quartic with these four
-/// conditions. Its rate s'(r) = (1 - r)^2 (a + 4 (3 - a) r) stays >= 0 for a in [0, 4]:
-/// the start rate is clamped there (a > 4 asks to shed more speed than the path left
-/// allows; `Regulator::replan_if_due` replans nowhere near that).
+/// parametrisation happens to match the old one's. `Continued` matches the motion
+/// instead: it is the quintic with s(0) = 0, s'(0) = a, s''(0) = b and, like the
+/// quintic from rest, s(1) = 1, s'(1) = s''(1) = 0 (at rest at the arrival time, no
+/// acceleration step there), written 1 - s(r) = (1 - r)^3 (1 + beta r + gamma r^2)
+/// with beta = 3 - a, gamma = (12 - 6 a - b) / 2; a and b make the path speed and its
+/// rate at the start those of the old reference (`Law::continuing`). So speed and
+/// acceleration are continuous across a replan, and a replan along the old path itself
+/// (the same curve, whose sigma is then affine in the old one) gives back the rest of
+/// the old law exactly, however often it is replanned: the old law's remainder is the
+/// quintic of the same six conditions.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum Law {
     Fresh(TimeLaw),
-    Continued { rate: f64 },
+    Continued { beta: f64, gamma: f64 },
 }
 
-/// The largest start rate of `Law::Continued` that keeps sigma monotone.
+/// The largest start rate a = s'(0) of `Law::Continued`'s quartic fallback (gamma = 0),
+/// whose rate (1 - r)^2 (a + 4 (3 - a) r) is >= 0 for a in [0, 4].
 pub const MAX_START_RATE: f64 = 4.0;
 
 impl Law {
-    /// The law that starts with the shaped point moving at `speed` (m/s) along a path
-    /// with |P'(0)| = `start_speed`, arriving `tau` seconds later.
-    pub fn continued(speed: f64, start_speed: f64, tau: f64) -> Law {
-        Law::Continued { rate: (speed * tau / start_speed).clamp(0.0, MAX_START_RATE) }
+    /// The law that continues the motion `from` on `curve`, arriving `tau` seconds later.
+    /// Where the quintic's rate would turn negative somewhere (the reference backing up:
+    /// a path whose start is far from the old reference's motion), the quartic gamma = 0
+    /// that matches the start speed alone (a clamped to [0, MAX_START_RATE]) instead.
+    pub fn continuing(from: &Continuation, curve: &Curve, tau: f64) -> Law {
+        let (d, dd) = (curve.derivative(0.0), curve.second_derivative(0.0));
+        let speed = d.norm();
+        let rate = from.speed / speed;
+        let a = rate * tau;
+        let b = (from.acceleration - d.dot(dd) / speed * rate * rate) / speed * tau * tau;
+        let matched = Law::Continued { beta: 3.0 - a, gamma: (12.0 - 6.0 * a - b) / 2.0 };
+        match matched.is_monotone() {
+            true => matched,
+            false => Law::Continued { beta: 3.0 - a.clamp(0.0, MAX_START_RATE), gamma: 0.0 },
+        }
+    }
+
+    /// Whether s'(r) >= 0 on [0, 1]; for `Continued` s'(r) = (1 - r)^2 h(r) with the
+    /// quadratic h(r) = (3 - beta) + (4 beta - 2 gamma) r + 5 gamma r^2.
+    fn is_monotone(self) -> bool {
+        let Law::Continued { beta, gamma } = self else { return true };
+        let (h0, h1, h2) = (3.0 - beta, 4.0 * beta - 2.0 * gamma, 5.0 * gamma);
+        let h = |r: f64| h0 + r * (h1 + r * h2);
+        let vertex = -h1 / (2.0 * h2);
+        h(0.0) >= 0.0 && h(1.0) >= 0.0 && !(h2 > 0.0 && vertex > 0.0 && vertex < 1.0 && h(vertex) < 0.0)
     }
 
     /// (s(r), s'(r)) for r in [0, 1].
     pub fn eval(self, r: f64) -> (f64, f64) {
         match self {
             Law::Fresh(law) => law.eval(r),
-            Law::Continued { rate } => {
-                let (q, b) = (1.0 - r, 3.0 - rate);
-                (1.0 - q * q * q * (1.0 + b * r), q * q * (rate + 4.0 * b * r))
+            Law::Continued { beta, gamma } => {
+                let q = 1.0 - r;
+                let h = (3.0 - beta) + r * ((4.0 * beta - 2.0 * gamma) + r * 5.0 * gamma);
+                (1.0 - q * q * q * (1.0 + r * (beta + r * gamma)), q * q * h)
+            }
+        }
+    }
+
+    /// s''(r) for r in [0, 1].
+    pub fn acceleration(self, r: f64) -> f64 {
+        match self {
+            Law::Fresh(TimeLaw::Quintic) => 60.0 * r * (1.0 - r) * (1.0 - 2.0 * r),
+            Law::Fresh(TimeLaw::Linear) => 0.0,
+            Law::Continued { beta, gamma } => {
+                let q = 1.0 - r;
+                let (h1, h2) = (4.0 * beta - 2.0 * gamma, 5.0 * gamma);
+                let h = (3.0 - beta) + r * (h1 + r * h2);
+                q * (q * (h1 + 2.0 * h2 * r) - 2.0 * h)
             }
         }
     }
@@ -131,24 +179,38 @@ impl Reference {
         }
     }
 
-    /// (sigma, dsigma/dt) at t: at rest at 0 before t0 and at 1 after t0 + tau.
-    fn progress(&self, t: f64) -> (f64, f64) {
+    /// The normalised time r at t while the reference moves: from t0 on (a plan's law
+    /// from just after t0: it starts at rest), up to t0 + tau.
+    fn moving(&self, t: f64) -> Option<f64> {
         let r = (t - self.t0) / self.tau;
         match r {
-            _ if r <= 0.0 => (0.0, 0.0),
-            _ if r >= 1.0 => (1.0, 0.0),
-            _ => {
-                let (sigma, rate) = self.law.eval(r);
-                (sigma, rate / self.tau)
-            }
+            _ if r <= 0.0 && matches!(self.law, Law::Fresh(_)) => None,
+            _ if r >= 1.0 => None,
+            _ => Some(r.max(0.0)),
         }
     }
 
-    /// The shaped point's speed along its path at t, |P'| sigma' (m/s): what a replan's
-    /// `Law::Continued` starts with.
-    pub fn path_speed(&self, t: f64) -> f64 {
+    /// (sigma, dsigma/dt) at t: at rest at 0 until t0 (a replan's law moves from t0 on:
+    /// it continues a motion) and at 1 after t0 + tau.
+    fn progress(&self, t: f64) -> (f64, f64) {
+        match self.moving(t) {
+            Some(r) => {
+                let (sigma, rate) = self.law.eval(r);
+                (sigma, rate / self.tau)
+            }
+            None if t > self.t0 => (1.0, 0.0),
+            None => (0.0, 0.0),
+        }
+    }
+
+    /// The shaped point's motion along its path at t: what a replan continues. The
+    /// speed |P'| sigma' and its rate (P' . P'' / |P'|) sigma'^2 + |P'| sigma''.
+    pub fn continuation(&self, t: f64) -> Continuation {
         let (sigma, rate) = self.progress(t);
-        self.curve.derivative(sigma).norm() * rate
+        let second = self.moving(t).map_or(0.0, |r| self.law.acceleration(r) / (self.tau * self.tau));
+        let (d, dd) = (self.curve.derivative(sigma), self.curve.second_derivative(sigma));
+        let speed = d.norm();
+        Continuation { speed: speed * rate, acceleration: d.dot(dd) / speed * rate * rate + speed * second }
     }
 
     /// (z_d(t), z_d'(t)); before t0 the start at rest, after t0 + tau the goal at rest.
@@ -240,19 +302,53 @@ mod tests {
     }
 
     #[test]
-    fn continued_law_starts_at_its_rate_and_ends_at_rest() {
-        for rate in [0.0, 1.0, 2.5, MAX_START_RATE] {
-            let law = Law::Continued { rate };
-            assert_eq!(law.eval(0.0), (0.0, rate));
-            let (s, ds) = law.eval(1.0);
-            assert!(s == 1.0 && ds == 0.0);
-            let h = 1e-6;
+    fn continued_law_matches_its_start_and_ends_at_rest() {
+        let h = 1e-5;
+        let fd = |f: &dyn Fn(f64) -> f64, r: f64| (f(r + h) - f(r - h)) / (2.0 * h);
+        for (a, b) in [(0.0, 0.0), (1.0, -2.0), (1.875, 0.0), (2.5, -4.0)] {
+            let law = Law::Continued { beta: 3.0 - a, gamma: (12.0 - 6.0 * a - b) / 2.0 };
+            assert!(law.is_monotone());
+            assert_eq!(law.eval(0.0), (0.0, a));
+            assert!((law.acceleration(0.0) - b).abs() < 1e-12);
+            assert_eq!(law.eval(1.0), (1.0, 0.0));
+            assert_eq!(law.acceleration(1.0), 0.0);
             for r in [0.1, 0.5, 0.9] {
-                let fd = (law.eval(r + h).0 - law.eval(r - h).0) / (2.0 * h);
-                assert!((fd - law.eval(r).1).abs() < 1e-8 && law.eval(r).1 >= 0.0, "rate {rate} r {r}");
+                assert!((fd(&|r| law.eval(r).0, r) - law.eval(r).1).abs() < 1e-8, "a {a} b {b} r {r}");
+                assert!((fd(&|r| law.eval(r).1, r) - law.acceleration(r)).abs() < 1e-6, "a {a} b {b} r {r}");
             }
         }
-        assert_eq!(Law::continued(1.0, 0.5, 10.0), Law::Continued { rate: MAX_START_RATE });
+        for r in [0.2, 0.5, 0.8] {
+            let quintic = Law::Fresh(TimeLaw::Quintic);
+            assert!((fd(&|r| quintic.eval(r).1, r) - quintic.acceleration(r)).abs() < 1e-6);
+        }
+        assert!(!Law::Continued { beta: 3.0 - 5.0, gamma: 0.0 }.is_monotone());
+    }
+
+    #[test]
+    fn a_replan_along_the_same_curve_gives_back_the_old_law() {
+        // the cubic from its point at sigma0 to the goal, with the same tangent there
+        let old = Curve::new(crate::planning::path::Family::Cy, Vec2::new(3.0, 2.0), 0.5, 0.3, 0.0).unwrap();
+        let reference = |curve, t0, tau, law| Reference {
+            curve,
+            goal: Vec2::ZERO,
+            shape: Shape::ReferenceRobot,
+            direction: Direction::Forward,
+            t0,
+            tau,
+            law,
+        };
+        let before = reference(old, 0.0, 30.0, Law::Fresh(TimeLaw::Quintic));
+        let t = 12.0;
+        let (sigma0, _) = before.progress(t);
+        let start = old.point(sigma0);
+        let phi = crate::numerics::math::atan(old.derivative(sigma0).y / old.derivative(sigma0).x);
+        let new = Curve::new(crate::planning::path::Family::Cy, start, 0.5, phi, 0.0).unwrap();
+        let law = Law::continuing(&before.continuation(t), &new, 18.0);
+        let after = reference(new, t, 18.0, law);
+        for s in [t, 15.0, 20.0, 25.0, 29.9] {
+            assert!((after.at(s).0 - before.at(s).0).norm() < 1e-9, "t = {s}");
+            assert!((after.at(s).1 - before.at(s).1).norm() < 1e-9, "t = {s}");
+        }
     }
 
     #[test]

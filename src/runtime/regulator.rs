@@ -199,7 +199,7 @@ impl Regulator {
     ///
     /// The new plan (`planner::replan`) runs from the pose at t to the same goal at the
     /// same arrival time, in the same motion direction (a flip mid-run would be a cusp),
-    /// continuing the reference's speed (`reference::Law::Continued`). Its path starts
+    /// continuing the reference's speed and acceleration (`reference::Law::Continued`). Its path starts
     /// where the robot is, so the tracking error drops to about 0 (exactly 0 with the
     /// heading-exact planner's zero-mismatch cubic) and the commands change only by the
     /// error correction they no longer need. The controller's integral states are kept:
@@ -236,7 +236,7 @@ impl Regulator {
         let mut request = config.request(*pose, t);
         request.tau = arrival - t;
         request.options.direction_mode = direction_mode;
-        let plan = replan(&request, path, reference.path_speed(t));
+        let plan = replan(&request, path, &reference.continuation(t));
         if let Ok(plan) = &plan {
             self.guide = Guide::Path { reference: plan.reference, path: plan.chosen };
         }

@@ -1,0 +1,126 @@
+//! Replanning from the measured pose (`Regulator::replan_if_due`, `planner::replan`):
+//! the goal is still reached, the commands stay continuous across a replan, no replan
+//! comes in the final window, and a replan after a push brings the robot home.
+
+use posereg::numerics::geometry::{u, wrap};
+use posereg::planning::planner::replan;
+use posereg::runtime::regulator::{Cause, FINAL_DISTANCE, FINAL_WINDOW};
+use posereg::runtime::sim::Outcome;
+use posereg::{simulate, Config, Pose, Push, Replanning, Scenario, Vec2};
+use proptest::prelude::*;
+
+/// The paper's scenario (ideal unicycle, d = (0.1, -0.1)) to the goal heading `theta`
+/// (deg), replanning as `replan` says.
+fn scenario(theta: f64, replan: Replanning) -> Scenario {
+    let mut s = Scenario::default();
+    s.config.goal = Pose::new(0.0, 0.0, theta.to_radians());
+    s.config.replan = replan;
+    s
+}
+
+fn every(period: f64) -> Replanning {
+    Replanning { period, error: 0.0 }
+}
+
+/// Within 1 mm and `heading` rad of the goal at the end.
+fn assert_reaches_goal(outcome: &Outcome, heading: f64, label: &str) {
+    let end = outcome.summary.end;
+    assert!(end.position < 1e-3 && end.heading.abs() < heading, "{label}: {end:?}");
+}
+
+#[test]
+fn replanning_still_reaches_the_goal() {
+    for theta in [0.0, 150.0] {
+        for period in [0.5, 1.0, 2.0, 5.0] {
+            let outcome = simulate(&scenario(theta, every(period))).unwrap();
+            assert!(!outcome.replans.is_empty() && outcome.replans.iter().all(|r| r.path.is_some()));
+            assert_reaches_goal(&outcome, 1e-3, &format!("goal {theta} deg, period {period} s"));
+        }
+    }
+}
+
+#[test]
+fn commands_stay_continuous_across_a_replan() {
+    let outcome = simulate(&scenario(150.0, every(1.0))).unwrap();
+    let kp = Config::default().gains.kp;
+    let steps = &outcome.trajectory;
+    let replanned_at = |t: f64| outcome.replans.iter().any(|r| (r.t - t).abs() < 1e-9);
+    // the largest change of v between two samples without a replan, after the start transient
+    let usual = steps
+        .windows(2)
+        .filter(|w| w[0].t > 1.0 && !replanned_at(w[1].t))
+        .map(|w| (w[1].command.v - w[0].command.v).abs())
+        .fold(0.0, f64::max);
+    for r in &outcome.replans {
+        let k = steps.iter().position(|s| (s.t - r.t).abs() < 1e-9).unwrap();
+        let (before, after) = (&steps[k - 1], &steps[k]);
+        let jump = (after.command.v - before.command.v).abs();
+        // the error correction kp e the new path no longer needs
+        let correction = kp * before.e.norm();
+        assert!(jump <= correction + usual, "t = {}: v jumps {jump:.2e} (correction {correction:.2e})", r.t);
+        assert!(after.e.norm() < 1e-3, "t = {}: the new path starts at the robot, |e| = {:.2e}", r.t, after.e.norm());
+    }
+}
+
+#[test]
+fn no_replan_in_the_final_window() {
+    let s = scenario(150.0, Replanning { period: 0.01, error: 1e-6 });
+    let outcome = simulate(&s).unwrap();
+    let arrival = s.start_time + s.config.tau;
+    let window = arrival - FINAL_WINDOW * s.config.tau;
+    let near = |p: &Pose| (p.position() - s.config.goal.position()).norm() < FINAL_DISTANCE * s.config.l;
+    let steps = &outcome.trajectory;
+    for r in &outcome.replans {
+        let k = steps.iter().position(|s| (s.t - r.t).abs() < 1e-9).unwrap();
+        assert!(r.t <= window + 1e-9 && !near(&steps[k].pose), "a replan at {} s", r.t);
+    }
+    // replans go on at every sample after t0 until a rule stops them
+    let last = outcome.replans.last().unwrap().t;
+    let next = steps.iter().find(|s| s.t > last + 1e-9).unwrap();
+    assert!(next.t > window || near(&next.pose), "the last replan at {last} s");
+    assert_eq!(outcome.replans.len(), steps.iter().position(|s| s.t == next.t).unwrap() - 1);
+    // chasing the path at every step costs a little heading (0.004 rad)
+    assert_reaches_goal(&outcome, 1e-2, "a replan at every step");
+}
+
+#[test]
+fn a_replan_after_a_push_brings_the_robot_to_the_goal() {
+    let push = Push { start: 10.0, duration: 1.0, velocity: Vec2::new(0.0, 0.1) };
+    let mut s = scenario(150.0, Replanning { period: 0.0, error: 0.02 });
+    s.pushes = vec![push];
+    let outcome = simulate(&s).unwrap();
+    let after: Vec<_> = outcome.replans.iter().filter(|r| r.t >= push.start).collect();
+    assert!(!after.is_empty() && after.iter().all(|r| r.cause == Cause::Error && r.path.is_some()));
+    assert_reaches_goal(&outcome, 1e-3, "pushed");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// A warm replan from the reference robot's pose on the current path at t: its path
+    /// starts at the pose and ends on the goal along the goal heading, and the reference
+    /// speed carries on (the robot is on the path, heading along it).
+    #[test]
+    fn a_replan_from_the_path_ends_on_the_goal_at_the_same_speed(theta in -170.0..170.0f64, r in 0.1..0.75f64) {
+        let mut config = Config { goal: Pose::new(0.0, 0.0, theta.to_radians()), ..Config::default() };
+        config.replan = every(1.0);
+        let start = posereg::PAPER_START;
+        let plan = posereg::plan(start, &config, 0.0).unwrap();
+        let old = plan.reference;
+        let t = r * config.tau;
+        let (sigma, _) = old.law.eval(r);
+        let at = old.curve.point(sigma) + old.goal;
+        let pose = Pose::new(at.x, at.y, old.direction.heading_along(old.curve.derivative(sigma)));
+        let mut request = config.request(pose, t);
+        request.tau = config.tau - t;
+        let new = replan(&request, &plan.chosen, &old.continuation(t)).unwrap();
+        let curve = new.reference.curve;
+        prop_assert!((curve.point(0.0) + new.reference.goal - pose.position()).norm() < 1e-9);
+        prop_assert!(curve.point(1.0).norm() < 1e-9);
+        let end = curve.derivative(1.0) * new.chosen.spec.pass.sign();
+        prop_assert!(wrap(posereg::numerics::math::atan2(end.y, end.x) - config.goal.theta).abs() < 1e-9);
+        prop_assert!(end.dot(u(config.goal.theta)) > 0.0);
+        let (v_old, v_new) = (old.continuation(t).speed, new.reference.continuation(t).speed);
+        prop_assert!((v_new - v_old).abs() < 1e-6 * (1.0 + v_old), "speed {v_old} -> {v_new}");
+    }
+}
