@@ -1,15 +1,17 @@
-//! Speed targets of the core: planning <= 50 us, controller step <= 200 ns, a 30 s closed
+//! Speed targets of the core: planning <= 50 us, a warm replan <= 200 us, controller step <= 200 ns, a 30 s closed
 //! loop at 10 ms <= 2 ms; and the bounded work of the worst admitted calls (<= 50 ms): the
 //! finest planning grid with the limits check, a huge plant step under a fast sinusoid.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use posereg::control::sample::Sample;
+use posereg::planning::path::Family;
+use posereg::planning::planner::replan;
 use posereg::robot::actuators::Actuators;
 use posereg::robot::plant::{Disturbance, Motion};
 use posereg::robot::virtual_point::VirtualPoint;
 use posereg::{
-    plan, simulate, Command, Config, Controller, Direction, Gains, PlannerKind, Pose, Scenario, Target, Unicycle, Vec2,
-    PAPER_START,
+    plan, simulate, Command, Config, Controller, Direction, DirectionMode, Gains, PlannerKind, Pose, Scenario, Target,
+    Unicycle, Vec2, PAPER_START,
 };
 use std::hint::black_box;
 
@@ -21,6 +23,34 @@ fn planning(c: &mut Criterion) {
     config.planner.kind = PlannerKind::Paper;
     c.bench_function("plan: paper start, 40 candidates a pass", |b| {
         b.iter(|| plan(black_box(PAPER_START), black_box(&config), 0.0).unwrap())
+    });
+}
+
+fn replanning(c: &mut Criterion) {
+    // mid-run (t = 15 s of 30) from a pose 2 cm and 2 deg off the plan's axle path
+    let config = Config { goal: Pose::new(0.0, 0.0, 150f64.to_radians()), ..Config::default() };
+    let first = plan(PAPER_START, &config, 0.0).unwrap();
+    let (t, old) = (15.0, first.reference);
+    let on = old.curve.point(0.5) + old.goal;
+    let heading = old.direction.heading_along(old.curve.derivative(0.5));
+    let pose = Pose::new(on.x + 0.02, on.y - 0.01, heading + 2f64.to_radians());
+    let mut request = config.request(pose, t);
+    request.tau = config.tau - t;
+    request.options.direction_mode = DirectionMode::Forward;
+    let from = old.continuation(t);
+    assert!(replan(&request, &first.chosen, &from).unwrap().candidates.len() <= 4, "a warm replan");
+    c.bench_function("replan: warm, mid-run, 2 cm and 2 deg off the plan", |b| {
+        b.iter(|| replan(black_box(&request), black_box(&first.chosen), &from).unwrap())
+    });
+    // the worst: a previous candidate singular at the new goal heading (C_y in the
+    // paper's frame, goal at 90 deg) falls back to the full plan, limits checked
+    let mut previous = first.chosen;
+    (previous.spec.family, previous.spec.frame) = (Family::Cy, 0.0);
+    request.goal.theta = 90f64.to_radians();
+    request.options.v_max = 100.0;
+    assert!(replan(&request, &previous, &from).unwrap().candidates.len() > 200, "a fallback");
+    c.bench_function("replan: fallback to the full plan (6 frames), limits checked", |b| {
+        b.iter(|| replan(black_box(&request), black_box(&previous), &from).unwrap())
     });
 }
 
@@ -84,5 +114,5 @@ fn worst_cases(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, planning, controller_step, closed_loop, worst_cases);
+criterion_group!(benches, planning, replanning, controller_step, closed_loop, worst_cases);
 criterion_main!(benches);
