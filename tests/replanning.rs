@@ -124,3 +124,25 @@ proptest! {
         prop_assert!((v_new - v_old).abs() < 1e-6 * (1.0 + v_old), "speed {v_old} -> {v_new}");
     }
 }
+
+#[test]
+fn a_replan_keeps_the_integral_states_and_the_paper_planner_never_replans() {
+    let s = scenario(150.0, every(1.0));
+    let (mut regulator, _) = posereg::start(&s.config, s.start, 0.0).unwrap();
+    let pose = s.start;
+    for k in 0..100 {
+        let tracking = regulator.track(k as f64 * 0.01, &pose);
+        regulator.advance(&tracking, 0.01);
+    }
+    let xi = regulator.controller().state();
+    assert_ne!(xi, Vec2::ZERO);
+    let attempt = regulator.replan_if_due(&s.config, 1.0, &pose).unwrap();
+    assert!(attempt.cause == Cause::Period && attempt.plan.is_ok());
+    assert_eq!(regulator.controller().state(), xi);
+    assert_eq!(regulator.reference().unwrap().t0 + regulator.reference().unwrap().tau, s.config.tau);
+    assert!(regulator.replan_if_due(&s.config, 1.5, &pose).is_none(), "not due before the period");
+
+    let mut paper = s.clone();
+    paper.config.planner.kind = posereg::PlannerKind::Paper;
+    assert!(simulate(&paper).unwrap().replans.is_empty());
+}

@@ -10,7 +10,7 @@ use crate::planning::candidate::Assessed;
 use crate::planning::error::Error;
 use crate::planning::options::{DirectionMode, Follower, Options, PlannerKind, Request, Target};
 use crate::planning::planner::{plan, replan, Plan};
-use crate::planning::reference::Reference;
+use crate::planning::reference::{Reference, Shape};
 use crate::robot::command::Command;
 use crate::robot::virtual_point::VirtualPoint;
 use crate::robot::wheels::Wheels;
@@ -194,8 +194,12 @@ impl Regulator {
     /// Replans from `pose` at `t` when it is due: `config.replan.period` elapsed since the
     /// last plan, or the tracking error |z - z_d| exceeds `config.replan.error` (at least
     /// ERROR_SPACING after the last attempt); never in the final window (FINAL_WINDOW,
-    /// FINAL_DISTANCE), nor for the stabiliser. `None` when no replan was due, else the
-    /// attempt.
+    /// FINAL_DISTANCE), nor for the stabiliser, nor for the paper's planner's paths of
+    /// the controlled point (`Shape::ControlledPoint`): their final heading is left to
+    /// the zero dynamics from the pose planned from, which a replan mid-run changes (in
+    /// the native loop the heading ended up to 14 deg off); the heading-exact planner's
+    /// and the tracker's paths carry the heading in their tangent. `None` when no replan
+    /// was due, else the attempt.
     ///
     /// The new plan (`planner::replan`) runs from the pose at t to the same goal at the
     /// same arrival time, in the same motion direction (a flip mid-run would be a cusp),
@@ -211,6 +215,9 @@ impl Regulator {
             return None;
         }
         let Guide::Path { reference, path } = &self.guide else { return None };
+        if reference.shape == Shape::ControlledPoint {
+            return None;
+        }
         let arrival = reference.t0 + reference.tau;
         let near = (pose.position() - config.goal.position()).norm() < FINAL_DISTANCE * config.l;
         if arrival - t < FINAL_WINDOW * config.tau || near {
