@@ -6,7 +6,8 @@
 //! one that sets them during initialization); a pose that allows no plan keeps the plan
 //! there is, and without one the outputs hold still until the first step, which is then
 //! the error. Afterwards every communication point gives commands from the current pose (direct
-//! feedthrough) and each step advances the tracker's integral state (METHOD.md sections
+//! feedthrough), replanning from it when `replan_period` or `replan_error` says so
+//! (`Regulator::replan_if_due`; off by default), and each step advances the tracker's integral state (METHOD.md sections
 //! 4 to 9; the baselines of section 13, `controller` 3 and 4, have none, and 4 plans
 //! nothing). Its parameters and inputs are the core's descriptors (`posereg::parameters`).
 
@@ -14,7 +15,7 @@ use fmi2_export::{export_fmi2, Experiment, Failure, Log, Model, Outcome, Phase, 
 use posereg::numerics::geometry::wrap;
 use posereg::parameters::codes::describe;
 use posereg::parameters::table::{MEASURED_POSE, REGULATOR};
-use posereg::runtime::regulator::{Tracking, MAX_CORRECTION};
+use posereg::runtime::regulator::{Attempt, Tracking, MAX_CORRECTION};
 use posereg::{Assessed, Command, Config, Direction, Enumeration, Family, Pose, Regulator, PAPER_START};
 use posereg_fmi::{variables, Causality, UNITS};
 use serde::{Deserialize, Serialize};
@@ -142,6 +143,34 @@ impl PoseRegulator {
         }
         self.planned = Some(Planned { chosen: Chosen::of(&regulator), regulator, from: self.pose });
         Ok(())
+    }
+
+    /// Replans mid-run from the pose inputs when `replan_period` or `replan_error` says
+    /// so (`Regulator::replan_if_due`) and logs it; a replan that finds no path keeps the
+    /// plan (an event, not an error).
+    fn replan_if_due(&mut self, time: f64, log: &mut Log) {
+        let Some(planned) = self.planned.as_mut() else { return };
+        let Some(Attempt { cause, error, plan }) = planned.regulator.replan_if_due(&self.config, time, &self.pose)
+        else {
+            return;
+        };
+        let (x, y, theta) = (self.pose.x, self.pose.y, self.pose.theta);
+        match plan {
+            Ok(plan) => {
+                planned.chosen = Chosen::of(&planned.regulator);
+                log.event(format_args!(
+                    "replanned ({cause:?}, |e| = {error:.3e} m) at t = {time} s from ({x}, {y}, {theta} rad): {} \
+                     path, phi = {:.1} deg, {:.3} m",
+                    plan.chosen.spec.family.label(),
+                    plan.chosen.start_angle().to_degrees(),
+                    plan.chosen.length
+                ));
+            }
+            Err(e) => log.event(format_args!(
+                "no replan ({cause:?}, |e| = {error:.3e} m) at t = {time} s from ({x}, {y}, {theta} rad): {e}; \
+                 keeping the plan"
+            )),
+        }
     }
 
     fn outputs(&self, regulator: &Regulator, chosen: Chosen, time: f64) -> Outputs {
@@ -272,6 +301,9 @@ impl Model for PoseRegulator {
                     ),
                     _ => None,
                 };
+                if why.is_none() {
+                    self.replan_if_due(time, log);
+                }
                 // a pose that allows no plan: fmpy's simulate_ssp gives 0 at the first point,
                 // which may be the goal, and reads the second point's outputs before it sets
                 // the inputs; the toolbox's container reads outputs before its first inputs.
