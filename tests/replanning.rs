@@ -146,3 +146,25 @@ fn a_replan_keeps_the_integral_states_and_the_paper_planner_never_replans() {
     paper.config.planner.kind = posereg::PlannerKind::Paper;
     assert!(simulate(&paper).unwrap().replans.is_empty());
 }
+
+#[test]
+fn a_failed_replan_keeps_the_plan_and_a_failed_warm_start_falls_back() {
+    let mut s = scenario(150.0, every(1.0));
+    s.config.planner.v_max = 0.5;
+    let (mut regulator, _) = posereg::start(&s.config, s.start, 0.0).unwrap();
+    let before = regulator.clone();
+    // 14 m from the goal with 10 s left: no path within v_max
+    let attempt = regulator.replan_if_due(&s.config, 20.0, &Pose::new(10.0, 10.0, 0.0)).unwrap();
+    assert!(matches!(attempt.plan, Err(posereg::planning::error::Error::TauTooShort { .. })), "{attempt:?}");
+    assert_eq!(regulator.reference(), before.reference());
+    assert_eq!(regulator.path(), before.path());
+
+    // a previous candidate singular at the goal heading: C_y in the paper's frame, goal 90 deg
+    let config = Config { goal: Pose::new(0.0, 0.0, 90f64.to_radians()), ..Config::default() };
+    let first = posereg::plan(s.start, &s.config, 0.0).unwrap();
+    let mut previous = first.chosen;
+    (previous.spec.family, previous.spec.frame) = (posereg::Family::Cy, 0.0);
+    let full = posereg::plan(s.start, &config, 0.0).unwrap();
+    let fallback = replan(&config.request(s.start, 0.0), &previous, &first.reference.continuation(0.0)).unwrap();
+    assert_eq!((fallback.candidates.len(), fallback.chosen.spec), (full.candidates.len(), full.chosen.spec));
+}
