@@ -180,6 +180,10 @@ parameters! {
         WheelSpeedLimit "wheel_speed_max": real("rad/s", LIMIT) = planner.limits.wheel_speed_max,
             "Limit of both wheel speeds (v and omega scaled together): the commands keep within it, the plan \
              within 80 %, 0 = none";
+        ReplanPeriod "replan_period": real("s", REPLAN_PERIOD) = replan.period,
+            "Time between replans from the measured pose, 0 = never";
+        ReplanError "replan_error": real("m", TRACKING_ERROR) = replan.error,
+            "Tracking error that triggers a replan, 0 = never";
     }
     /// The measured pose PoseRegulator plans from and tracks with (its inputs).
     MEASURED_POSE: Pose {
