@@ -1,6 +1,7 @@
 //! Speed targets of the core: planning <= 50 us, controller step <= 200 ns, a 30 s closed
 //! loop at 10 ms <= 2 ms; and the bounded work of the worst admitted calls (<= 50 ms): the
-//! finest planning grid with the limits check, a huge plant step under a fast sinusoid.
+//! finest planning grid with the limits check, a huge plant step under a fast sinusoid;
+//! and the pose estimator's step with a late sample to replay.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use posereg::control::sample::Sample;
@@ -8,8 +9,8 @@ use posereg::robot::actuators::Actuators;
 use posereg::robot::plant::{Disturbance, Motion};
 use posereg::robot::virtual_point::VirtualPoint;
 use posereg::{
-    plan, simulate, Command, Config, Controller, Direction, Gains, PlannerKind, Pose, Scenario, Target, Unicycle, Vec2,
-    PAPER_START,
+    plan, simulate, Command, Config, Controller, Direction, Estimator, EstimatorSpec, Gains, PlannerKind, Pose,
+    Scenario, Target, Unicycle, Vec2, PAPER_START,
 };
 use std::hint::black_box;
 
@@ -84,5 +85,31 @@ fn worst_cases(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, planning, controller_step, closed_loop, worst_cases);
+fn estimator_step(c: &mut Criterion) {
+    // a sample at every point, 150 ms late at 10 ms steps: each observation updates the
+    // filter 15 steps back and replays them
+    let (h, w) = (0.01, Command { v: 0.3, omega: 0.2 });
+    let spec = EstimatorSpec { period: 0.0, latency: 0.15, sigma_xy: 0.01, sigma_theta: 0.002 };
+    let mut estimator = Estimator::new(spec, 0.0, PAPER_START);
+    let mut pose = PAPER_START;
+    let measured = |n: usize, p: Pose| Pose::new(p.x + 1e-3 * (n % 7) as f64, p.y - 1e-3 * (n % 5) as f64, p.theta);
+    for n in 0..100 {
+        estimator.observe(n as f64 * h, measured(n, pose));
+        estimator.predict(w, h);
+        pose = posereg::robot::plant::arc(pose, w.v, w.omega, h, Vec2::ZERO);
+    }
+    let sample = measured(100, pose);
+    c.bench_function("estimator: observe + predict, a new sample 150 ms late at 10 ms steps", |b| {
+        b.iter_batched_ref(
+            || estimator.clone(),
+            |e| {
+                e.observe(1.0, black_box(sample));
+                e.predict(black_box(w), h);
+            },
+            criterion::BatchSize::SmallInput,
+        )
+    });
+}
+
+criterion_group!(benches, planning, controller_step, closed_loop, worst_cases, estimator_step);
 criterion_main!(benches);

@@ -22,6 +22,7 @@ pub mod robot;
 pub mod runtime;
 
 pub use control::controller::{Controller, ControllerKind, GainSet, Gains};
+pub use control::estimator::{Estimator, EstimatorSpec};
 pub use numerics::geometry::{Direction, Pose, Vec2};
 pub use parameters::check::{plan, simulate, start};
 pub use parameters::codes::Enumeration;

@@ -153,9 +153,7 @@ impl Unicycle {
 pub fn arc(pose: Pose, v: f64, omega: f64, h: f64, push: Vec2) -> Pose {
     let half = 0.5 * omega * h;
     let mid = pose.theta + half;
-    // sin(half)/half, by its series where the quotient loses precision
-    let sinc = if half.abs() < 1e-4 { 1.0 - half * half / 6.0 } else { math::sin(half) / half };
-    let ds = v * h * sinc;
+    let ds = v * h * math::sinc(half);
     let (s, c) = math::sin_cos(mid);
     Pose::new(pose.x + ds * c + push.x * h, pose.y + ds * s + push.y * h, pose.theta + omega * h)
 }

@@ -82,9 +82,16 @@ pub struct Sampler {
     held: Option<Reading>,
 }
 
-/// `a <= b` up to the tolerance.
-fn not_after(a: f64, b: f64) -> bool {
+/// `a <= b` up to the tolerance of time comparisons.
+pub fn not_after(a: f64, b: f64) -> bool {
     a <= b + TOLERANCE * b.abs().max(1.0)
+}
+
+/// The sample due at time t when sampling from t0 every `period` (> 0) with `latency`:
+/// its number k and its time t0 + k period.
+pub fn due_sample(t0: f64, period: f64, latency: f64, t: f64) -> (u64, f64) {
+    let k = ((t - latency - t0) / period + TOLERANCE).floor().max(0.0);
+    (k as u64, t0 + k * period)
 }
 
 /// The index of the grid cell (t0 + (i - 1) width, t0 + i width] that holds `t`.
@@ -130,12 +137,11 @@ impl Sampler {
 
     /// The sample due at time t and the input it measures, `now` the input at t.
     fn due(&self, sensor: &Sensor, t: f64, now: Stamped) -> (u64, Stamped) {
-        let (t0, s) = (self.start_time, t - sensor.latency);
         if sensor.period > 0.0 {
-            let k = ((s - t0) / sensor.period + TOLERANCE).floor().max(0.0);
-            (k as u64, self.latest(now, t0 + k * sensor.period))
+            let (k, t_k) = due_sample(self.start_time, sensor.period, sensor.latency, t);
+            (k, self.latest(now, t_k))
         } else {
-            let input = self.latest(now, s);
+            let input = self.latest(now, t - sensor.latency);
             (input.point, input)
         }
     }

@@ -1,0 +1,249 @@
+//! An extended Kalman filter on the perturbed unicycle of METHOD.md 2 with its matched
+//! disturbances as states: s = (x, y, theta, d1, d2),
+//!
+//! ```text
+//! x' = (v + d1) cos theta,  y' = (v + d1) sin theta,  theta' = omega + d2,  d' = 0,
+//! ```
+//!
+//! propagated exactly over a step with the command held (the plant's arc), the
+//! covariance through the arc's Jacobian, and updated by a pose measurement.
+
+use crate::numerics::geometry::{wrap, Pose, Vec2};
+use crate::numerics::math;
+use crate::numerics::matrix::{congruence, diagonal, identity, inverse3, product, sum, transpose, Matrix};
+use crate::robot::command::Command;
+use crate::robot::plant::arc;
+use serde::{Deserialize, Serialize};
+
+/// The state's size: the pose and the two disturbances.
+const N: usize = 5;
+
+/// Process noise, as white-noise densities (variance per second) whose integral over a
+/// step is added to the covariance. The model is exact for the plant the regulator was
+/// designed for (constant disturbances, ideal actuators), so these stand for what it
+/// leaves out on a real robot and in the other plants: wheel slip, actuator lags and
+/// saturation, world-frame pushes (a random walk of the position, 1 cm in a second);
+/// a heading drift (5 mrad in a second); and disturbances that wander (a random walk of
+/// d, 0.02 m/s and 0.02 rad/s in a second). Chosen on the paper's closed loop with a
+/// 1 cm, 2 mrad sensor at 10 Hz, 50 ms late (tests/estimator.rs): less noise smooths
+/// more where the model is exact and lags more behind a sinusoidal d or a push.
+const POSITION_NOISE: f64 = 0.01 * 0.01; // m^2 / s
+const HEADING_NOISE: f64 = 0.005 * 0.005; // rad^2 / s
+const D1_NOISE: f64 = 0.02 * 0.02; // (m/s)^2 / s
+const D2_NOISE: f64 = 0.02 * 0.02; // (rad/s)^2 / s
+const PROCESS_NOISE: [f64; N] = [POSITION_NOISE, POSITION_NOISE, HEADING_NOISE, D1_NOISE, D2_NOISE];
+
+/// The disturbances' prior standard deviation (m/s, rad/s): the paper's are 0.1 and
+/// its real robot's 0.2.
+const D_PRIOR: f64 = 0.2;
+
+/// The smallest variance kept (m^2, rad^2): an exact measurement's, tiny but positive,
+/// so that the filter snaps to it and its covariance stays invertible.
+pub const VARIANCE_FLOOR: f64 = 1e-18;
+
+/// The largest variance kept: a filter left without samples for ages stays finite.
+const VARIANCE_CAP: f64 = 1e12;
+
+/// The squared Mahalanobis distance beyond which a measurement is refused as an
+/// outlier: the chi-square quantile of 3 degrees of freedom at 1 - 1e-6.
+const GATE: f64 = 30.66;
+
+/// The filter's mean at one instant: all the estimate now needs, carried without a
+/// covariance (no update is made now: samples are late, they update the anchor).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct State {
+    pub time: f64,
+    /// (x, y, theta, d1, d2): m, m, rad, m/s, rad/s.
+    pub mean: [f64; N],
+}
+
+impl State {
+    pub fn pose(&self) -> Pose {
+        Pose::new(self.mean[0], self.mean[1], self.mean[2])
+    }
+
+    pub fn disturbance(&self) -> (f64, f64) {
+        (self.mean[3], self.mean[4])
+    }
+
+    /// Over `h` seconds with command `w` held: the exact arc (the pose kept where it
+    /// would overflow).
+    pub fn propagate(&mut self, w: Command, h: f64) {
+        let [_, _, _, d1, d2] = self.mean;
+        let pose = arc(self.pose(), w.v + d1, w.omega + d2, h, Vec2::ZERO);
+        if pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite() {
+            self.mean = [pose.x, pose.y, pose.theta, d1, d2];
+        }
+        self.time += h;
+    }
+}
+
+/// The filter's mean and covariance at one instant.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Belief {
+    pub state: State,
+    pub covariance: Matrix<N, N>,
+}
+
+impl Belief {
+    /// At `time`, a pose measured with variances `r` and no disturbance known.
+    pub fn new(time: f64, pose: Pose, r: [f64; 3]) -> Belief {
+        let prior = D_PRIOR * D_PRIOR;
+        let covariance = diagonal([r[0], r[1], r[2], prior, prior]);
+        let state = State { time, mean: [pose.x, pose.y, pose.theta, 0.0, 0.0] };
+        Belief { state, covariance: conditioned(covariance) }
+    }
+
+    /// Over `h` seconds with command `w` held: the mean's arc, the covariance through
+    /// its Jacobian plus the process noise.
+    pub fn propagate(&mut self, w: Command, h: f64) {
+        let [_, _, theta, d1, d2] = self.state.mean;
+        let f = jacobian(theta, w.v + d1, w.omega + d2, h);
+        let noise = diagonal(PROCESS_NOISE.map(|q| q * h));
+        self.covariance = conditioned(sum(&congruence(&f, &self.covariance), &noise));
+        self.state.propagate(w, h);
+    }
+
+    /// Updates by pose `z` measured with variances `r`, the heading's innovation wrapped
+    /// (the mean's heading stays continuous); refuses it, changing nothing, when its
+    /// Mahalanobis distance is beyond the gate or the result would not be finite.
+    pub fn update(&mut self, z: Pose, r: [f64; 3]) -> bool {
+        let m = self.state.mean;
+        let innovation = [z.x - m[0], z.y - m[1], wrap(z.theta - m[2])];
+        let p = self.covariance;
+        let pose_block: Matrix<3, 3> = std::array::from_fn(|i| std::array::from_fn(|j| p[i][j]));
+        let Some(s_inverse) = inverse3(&sum(&pose_block, &diagonal(r))) else { return false };
+        let column = innovation.map(|e| [e]);
+        let distance = product(&transpose(&column), &product(&s_inverse, &column))[0][0];
+        if !distance.is_finite() || distance > GATE {
+            return false;
+        }
+        // K = P H^T S^-1, H = [I 0]; Joseph's form (I - K H) P (I - K H)^T + K R K^T
+        // keeps P symmetric positive where the measurement is nearly exact
+        let p_h: Matrix<N, 3> = std::array::from_fn(|i| std::array::from_fn(|j| p[i][j]));
+        let k = product(&p_h, &s_inverse);
+        let correction = product(&k, &column);
+        let mean = std::array::from_fn(|i| m[i] + correction[i][0]);
+        let mut a = identity::<N>();
+        for (row, gain) in a.iter_mut().zip(&k) {
+            for (x, g) in row.iter_mut().zip(gain) {
+                *x -= g;
+            }
+        }
+        let covariance = conditioned(sum(&congruence(&a, &p), &congruence(&k, &diagonal(r))));
+        if !(mean.iter().chain(covariance.iter().flatten()).all(|x| x.is_finite())) {
+            return false;
+        }
+        self.state.mean = mean;
+        self.covariance = covariance;
+        true
+    }
+
+    /// Takes pose `z` (measured with variances `r`) as it is, after the gate refused a
+    /// run of them: the robot moved (or the sensor did) beyond what the filter believed.
+    /// The disturbances keep their means, their variances back to the prior so that
+    /// they learn again.
+    pub fn reset(&mut self, z: Pose, r: [f64; 3]) {
+        let [.., d1, d2] = self.state.mean;
+        *self = Belief::new(self.state.time, z, r);
+        (self.state.mean[3], self.state.mean[4]) = (d1, d2);
+    }
+}
+
+/// The arc's Jacobian with respect to the state at heading theta, for body velocities
+/// (v, omega) = (v + d1, omega + d2) held for h: with a = omega h / 2 and
+/// ds = v h sinc(a), x += ds cos(theta + a), y += ds sin(theta + a), theta += omega h.
+fn jacobian(theta: f64, v: f64, omega: f64, h: f64) -> Matrix<N, N> {
+    let a = 0.5 * omega * h;
+    let sinc = math::sinc(a);
+    // d sinc / da = (cos a - sinc a) / a, by its series -a/3 + a^3/30 near 0
+    let slope = if a.abs() < 1e-4 { a * (a * a / 30.0 - 1.0 / 3.0) } else { (math::sin_cos(a).1 - sinc) / a };
+    let (s, c) = math::sin_cos(theta + a);
+    let ds = v * h * sinc;
+    // d/d d2 through a (da/dd2 = h/2) and the mid heading theta + a
+    let turn = v * h * 0.5 * h;
+    let mut f = identity::<N>();
+    f[0][2] = -ds * s;
+    f[1][2] = ds * c;
+    f[0][3] = h * sinc * c;
+    f[1][3] = h * sinc * s;
+    f[0][4] = turn * (slope * c - sinc * s);
+    f[1][4] = turn * (slope * s + sinc * c);
+    f[2][4] = h;
+    f
+}
+
+/// Symmetric, its variances within [VARIANCE_FLOOR, VARIANCE_CAP] and its correlations
+/// within +-1, NaN as 0 correlation or the floor: the guard that keeps rounding from
+/// making it indefinite, and anything from making it not finite.
+fn conditioned(p: Matrix<N, N>) -> Matrix<N, N> {
+    let variance = |x: f64| if x >= VARIANCE_FLOOR { x.min(VARIANCE_CAP) } else { VARIANCE_FLOOR };
+    let sd: [f64; N] = std::array::from_fn(|i| variance(p[i][i]).sqrt());
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let c = 0.5 * (p[i][j] + p[j][i]);
+            if i == j {
+                variance(c)
+            } else if c.is_nan() {
+                0.0
+            } else {
+                c.clamp(-sd[i] * sd[j], sd[i] * sd[j])
+            }
+        })
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_jacobian_matches_finite_differences() {
+        let mean = [0.3, -0.2, 0.7, 0.1, -0.1];
+        let w = Command { v: 0.4, omega: 0.9 };
+        let h = 0.3;
+        for omega in [0.9, 1e-7] {
+            let w = Command { omega, ..w };
+            let f = jacobian(mean[2], w.v + mean[3], w.omega + mean[4], h);
+            let step = |mean: [f64; N]| {
+                let mut state = State { time: 0.0, mean };
+                state.propagate(w, h);
+                state.mean
+            };
+            for j in 0..N {
+                let e = 1e-6;
+                let (mut up, mut down) = (mean, mean);
+                up[j] += e;
+                down[j] -= e;
+                let (a, b) = (step(up), step(down));
+                for i in 0..N {
+                    let numeric = (a[i] - b[i]) / (2.0 * e);
+                    assert!((numeric - f[i][j]).abs() < 1e-8, "omega {omega}: F[{i}][{j}] {} vs {numeric}", f[i][j]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn an_exact_measurement_snaps_the_pose() {
+        let mut b = Belief::new(0.0, Pose::new(1.0, 2.0, 0.5), [1e-4; 3]);
+        b.propagate(Command { v: 0.5, omega: 0.2 }, 0.1);
+        let z = Pose::new(1.04, 2.03, 0.52);
+        assert!(b.update(z, [VARIANCE_FLOOR; 3]));
+        let p = b.state.pose();
+        assert!((p.x - z.x).abs() < 1e-12 && (p.y - z.y).abs() < 1e-12 && (p.theta - z.theta).abs() < 1e-12);
+        assert!(b.covariance[0][0] < 1e-15 && b.covariance[3][3] > 0.0);
+    }
+
+    #[test]
+    fn the_heading_innovation_is_wrapped_and_outliers_refused() {
+        let mut b = Belief::new(0.0, Pose::new(0.0, 0.0, 3.1), [1e-4; 3]);
+        // the same heading on the next branch: consistent, and the mean stays near 3.1
+        assert!(b.update(Pose::new(0.0, 0.0, 3.1 - std::f64::consts::TAU), [1e-4; 3]));
+        assert!((b.state.mean[2] - 3.1).abs() < 1e-12, "{}", b.state.mean[2]);
+        let before = b;
+        assert!(!b.update(Pose::new(1e6, 0.0, 0.0), [1e-4; 3]));
+        assert!(!b.update(Pose::new(f64::NAN, 0.0, 0.0), [1e-4; 3]));
+        assert_eq!(b, before);
+    }
+}
