@@ -4,7 +4,8 @@
 
 use posereg::control::estimator::MAX_STEPS;
 use posereg::numerics::geometry::wrap;
-use posereg::robot::plant::{arc, Motion};
+use posereg::robot::actuators::Actuators;
+use posereg::robot::plant::{arc, Disturbance, Motion};
 use posereg::runtime::sim::{run, Scenario};
 use posereg::{
     Command, Config, Estimator, EstimatorSpec, Pose, Regulator, Sampler, Sensor, Unicycle, Vec2, PAPER_START,
@@ -196,6 +197,38 @@ fn the_estimate_beats_the_measurement_and_finds_the_disturbances() {
         );
         assert!(estimated.0 < 0.5 * raw.0 && estimated.1 < 0.5 * raw.1, "{estimated:?} vs {raw:?}");
         assert!(d1 < 0.03 && d2 < 0.02 && d_rms.0 < 0.01 && d_rms.1 < 0.006, "{d1} {d2} {d_rms:?}");
+    }
+}
+
+/// Plants the model leaves out (actuator lags and an acceleration limit, disturbances
+/// that oscillate) and a GPS-like sensor (5 cm, 10 mrad at 5 Hz, 0.2 s late).
+#[test]
+fn the_estimate_beats_the_measurement_beyond_its_model() {
+    let gps = Sensor { sigma_xy: 0.05, sigma_theta: 0.01, period: 0.2, latency: 0.2, seed: 3, ..Sensor::default() };
+    let lagged = Actuators { lag_v: 0.2, lag_omega: 0.1, accel_max: 0.5, ..Actuators::IDEAL };
+    let waves = (
+        Disturbance { amplitude: 0.1, frequency: 0.2, ..Disturbance::constant(0.1) },
+        Disturbance { amplitude: 0.1, frequency: 0.3, ..Disturbance::constant(-0.1) },
+    );
+    for sensor in [noisy(1), gps] {
+        for (name, plant) in [
+            ("lagged", Unicycle { actuators: lagged, ..Unicycle::PAPER }),
+            ("waves", Unicycle { d1: waves.0, d2: waves.1, ..Unicycle::PAPER }),
+        ] {
+            let mut setup = Setup::new(sensor);
+            setup.plant = plant;
+            let (rows, _) = setup.closed_loop();
+            let (raw, estimated) = (rms(&rows, |r| r.measured), rms(&rows, |r| r.estimate));
+            println!(
+                "{name}, sigma {} m: RMS position {:.2} mm (measured {:.2}), heading {:.2} mrad (measured {:.2})",
+                sensor.sigma_xy,
+                estimated.0 * 1e3,
+                raw.0 * 1e3,
+                estimated.1 * 1e3,
+                raw.1 * 1e3
+            );
+            assert!(estimated.0 < 0.75 * raw.0 && estimated.1 < 0.75 * raw.1, "{estimated:?} vs {raw:?}");
+        }
     }
 }
 

@@ -10,8 +10,13 @@
 //! its state at the last sample used (the anchor) and the steps since, updates the
 //! anchor carried to the sample's instant and replays the steps from there to now.
 //!
-//! With the spec all 0 (an exact, immediate measurement) the estimate is the
-//! measurement itself, to the bit, and nothing else is kept.
+//! A sample the gate refuses (control::ekf) changes nothing; the third refused in a row
+//! is taken as it is (the robot or the sensor jumped). With the spec all 0 (an exact,
+//! immediate measurement) the estimate is the measurement itself, to the bit, and
+//! nothing else is kept.
+//!
+//! At each communication point t: `observe(t, input)`, then `estimate()` for the
+//! regulator; the step: `predict(command, h)`.
 
 use crate::control::ekf::{Belief, State, VARIANCE_FLOOR};
 use crate::numerics::geometry::Pose;
@@ -59,7 +64,8 @@ impl EstimatorSpec {
     }
 }
 
-/// The most steps kept: 1024 steps of 1 ms cover the longest latency (1 s). Beyond it
+/// The most steps kept: at 1 ms steps, the longest latency the sensor admits (1 s) and
+/// a period of 24 ms. Beyond it
 /// the oldest steps are folded into the anchor, and a sample older than the anchor is
 /// used as if measured at the anchor's instant (an error of the motion in between);
 /// a replay costs at most this many steps.
@@ -144,6 +150,7 @@ impl Estimator {
         Estimator { spec, mode: Mode::Filter(Box::new(filter)) }
     }
 
+    /// The spec as used: negative and non-finite values as 0.
     pub fn spec(&self) -> &EstimatorSpec {
         &self.spec
     }
