@@ -48,7 +48,7 @@ fn replanning(c: &mut Criterion) {
     let mut previous = first.chosen;
     (previous.spec.family, previous.spec.frame) = (Family::Cy, 0.0);
     request.goal.theta = 90f64.to_radians();
-    request.options.v_max = 100.0;
+    request.options.limits.v_max = 100.0;
     assert!(replan(&request, &previous, &from).unwrap().candidates.len() > 200, "a fallback");
     c.bench_function("replan: fallback to the full plan (6 frames), limits checked", |b| {
         b.iter(|| replan(black_box(&request), black_box(&previous), &from).unwrap())
