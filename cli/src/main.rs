@@ -6,7 +6,7 @@
 use evaluation::cases::{self, value};
 use posereg::parameters::table::{Kind, Param, Parameter, PLANT, REGULATOR, RUN, SENSOR, START_POSE};
 use posereg::planning::candidate::Verdict;
-use posereg::{simulate, Candidate, Enumeration, Outcome, Plan, Push, Scenario, Sensor, Vec2};
+use posereg::{simulate, Candidate, Enumeration, Outcome, Plan, Push, Scenario, Vec2};
 use serde_json::{json, Value};
 use std::process::ExitCode;
 
@@ -32,10 +32,11 @@ macro_rules! group {
     };
 }
 
-const GROUPS: [Group; 4] = [
+const GROUPS: [Group; 5] = [
     group!("regulator", REGULATOR, |s| &mut s.config),
     group!("plant", START_POSE, |s| &mut s.start),
     group!("plant", PLANT, |s| &mut s.plant),
+    group!("sensor", SENSOR, |s| &mut s.sensor),
     group!("run", RUN, |s| s),
 ];
 
@@ -54,6 +55,7 @@ fn usage() -> String {
 
 PoseRegulator parameters: {}
 Unicycle parameters: {}
+Sensor parameters (the pose the regulator gets; the default is exact): {}
 Run: {} push=start:duration:vx:vy (repeatable)
 A name both FMUs have ({}) sets both; regulator.NAME or plant.NAME sets one.
 Angles in rad; enumerations by code. `plan` prints the candidates and the choice as JSON;
@@ -62,6 +64,7 @@ Angles in rad; enumerations by code. `plan` prints the candidates and the choice
 `cases` prints the runs of the accuracy suite's first PAIRS pairs with their parameters.",
         list("regulator"),
         list("plant"),
+        list("sensor"),
         list("run"),
         shared.join(", ")
     )
@@ -78,14 +81,14 @@ fn push(text: &str) -> Result<Push, String> {
     Ok(Push { start, duration, velocity: Vec2::new(vx, vy) })
 }
 
-/// Sets `name` (optionally `regulator.` or `plant.` scoped) in every group that has it.
+/// Sets `name` (optionally `regulator.`, `plant.` or `sensor.` scoped) in every group that has it.
 fn apply(scenario: &mut Scenario, name: &str, text: &str) -> Result<(), String> {
     if name == "push" {
         scenario.pushes.push(push(text)?);
         return Ok(());
     }
     let (scope, bare) = match name.split_once('.') {
-        Some((scope @ ("regulator" | "plant"), bare)) => (Some(scope), bare),
+        Some((scope @ ("regulator" | "plant" | "sensor"), bare)) => (Some(scope), bare),
         _ => (None, name),
     };
     let mut found = false;
@@ -194,13 +197,13 @@ fn parameters_json() -> Value {
     let mut all = table("regulator", REGULATOR, &defaults.config, &entry);
     all.extend(table("plant", START_POSE, &defaults.start, &entry));
     all.extend(table("plant", PLANT, &defaults.plant, &entry));
-    all.extend(table("sensor", SENSOR, &Sensor::default(), &entry));
+    all.extend(table("sensor", SENSOR, &defaults.sensor, &entry));
     all.extend(table("run", RUN, &defaults, &entry));
     Value::Array(all)
 }
 
 fn write_csv(path: &str, outcome: &Outcome) -> Result<(), String> {
-    let mut text = String::from("t,x,y,theta,z1,z2,x_ref,y_ref,e1,e2,v,omega\n");
+    let mut text = String::from("t,x,y,theta,z1,z2,x_ref,y_ref,e1,e2,v,omega,x_est,y_est,theta_est\n");
     for r in &outcome.trajectory {
         let row = [
             r.t,
@@ -215,6 +218,9 @@ fn write_csv(path: &str, outcome: &Outcome) -> Result<(), String> {
             r.e.y,
             r.command.v,
             r.command.omega,
+            r.estimate.x,
+            r.estimate.y,
+            r.estimate.theta,
         ];
         text += &row.map(|v| v.to_string()).join(",");
         text.push('\n');

@@ -4,7 +4,7 @@
 
 use crate::numerics::geometry::Pose;
 use crate::parameters::error::Error;
-use crate::parameters::table::{Access, Kind, Param, Parameter, MEASURED_POSE, PLANT, PUSH, REGULATOR, RUN};
+use crate::parameters::table::{Access, Kind, Param, Parameter, MEASURED_POSE, PLANT, PUSH, REGULATOR, RUN, SENSOR};
 use crate::planning::planner::{self, Plan};
 use crate::runtime::regulator::{Config, Regulator};
 use crate::runtime::sim::{self, Outcome, Scenario};
@@ -101,11 +101,12 @@ pub fn start(config: &Config, start: Pose, t0: f64) -> Result<(Regulator, Option
     Ok(Regulator::start(config, start, t0)?)
 }
 
-/// Runs the native closed loop of `scenario` once the run, the plant, the pushes and the
-/// regulator are checked: a run of at least one step, every value within its rule.
+/// Runs the native closed loop of `scenario` once the run, the plant, the sensor, the
+/// pushes and the regulator are checked: a run of at least one step, every value within its rule.
 pub fn simulate(scenario: &Scenario) -> Result<Outcome, Error> {
     validate(RUN, scenario)?;
     validate(PLANT, &scenario.plant)?;
+    validate(SENSOR, &scenario.sensor)?;
     for push in &scenario.pushes {
         validate(PUSH, push)?;
     }

@@ -184,6 +184,14 @@ parameters! {
             "Time between replans from the measured pose, 0 = never";
         ReplanError "replan_error": real("m", TRACKING_ERROR) = replan.error,
             "Tracking error that triggers a replan, 0 = never";
+        PosePeriod "pose_period": real("s", PERIOD) = estimator.period,
+            "Time between the pose inputs' samples (held in between), for the estimate, 0 = every point";
+        PoseLatency "pose_latency": real("s", LATENCY) = estimator.latency,
+            "Delay of the pose inputs behind the robot, for the estimate, 0 = none";
+        PoseSigmaXy "pose_sigma_xy": real("m", NOISE) = estimator.sigma_xy,
+            "Noise standard deviation of the x and y inputs, for the estimate, 0 = exact";
+        PoseSigmaTheta "pose_sigma_theta": real("rad", ANGLE_NOISE, "deg") = estimator.sigma_theta,
+            "Noise standard deviation of the theta input, for the estimate, 0 = exact";
     }
     /// The measured pose PoseRegulator plans from and tracks with (its inputs).
     MEASURED_POSE: Pose {

@@ -4,6 +4,7 @@
 //! pose mid-run (`Replanning`). The FMU and the native simulator both run exactly this.
 
 use crate::control::controller::{Controller, ControllerKind, GainSet, Gains};
+use crate::control::estimator::EstimatorSpec;
 use crate::control::sample::Sample;
 use crate::numerics::geometry::{frame, Direction, Pose, Vec2};
 use crate::planning::candidate::Assessed;
@@ -34,6 +35,9 @@ pub struct Config {
     /// wheel-speed limit.
     pub wheels: Wheels,
     pub replan: Replanning,
+    /// What the pose inputs are (noise, samples held, latency): the estimate the
+    /// regulator tracks with (`control::estimator`); all 0, the inputs as they are.
+    pub estimator: EstimatorSpec,
 }
 
 /// When the regulator replans from the measured pose (`Regulator::replan_if_due`);
@@ -92,6 +96,7 @@ impl Default for Config {
             planner: Options::default(),
             wheels: Wheels::PIONEER_3DX,
             replan: Replanning::default(),
+            estimator: EstimatorSpec::default(),
         }
     }
 }

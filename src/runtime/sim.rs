@@ -2,12 +2,14 @@
 //! the plant integrated over each step with the commands held, in the same order an
 //! FMI master runs the two FMUs (plant pose -> regulator -> commands -> both step).
 
+use crate::control::estimator::Estimator;
 use crate::numerics::geometry::{wrap, Pose, Vec2};
 use crate::planning::candidate::Assessed;
 use crate::planning::error::Error;
 use crate::planning::planner::Plan;
 use crate::robot::command::Command;
 use crate::robot::plant::{Motion, Unicycle, PAPER_START};
+use crate::robot::sensor::{Sampler, Sensor};
 use crate::runtime::regulator::{Cause, Config, Regulator};
 use serde::{Deserialize, Serialize};
 
@@ -34,6 +36,9 @@ pub struct Scenario {
     /// The regulator's parameters, the goal among them.
     pub config: Config,
     pub plant: Unicycle,
+    /// What measures the pose the regulator gets (`robot::sensor`; the default is exact).
+    #[serde(default)]
+    pub sensor: Sensor,
     pub pushes: Vec<Push>,
     /// t0 (s): the plan is made and tau counted from here.
     pub start_time: f64,
@@ -51,6 +56,7 @@ impl Default for Scenario {
             start: PAPER_START,
             config: Config::default(),
             plant: Unicycle::PAPER,
+            sensor: Sensor::default(),
             pushes: Vec::new(),
             start_time: 0.0,
             stop_time: 32.0,
@@ -63,7 +69,10 @@ impl Default for Scenario {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Record {
     pub t: f64,
+    /// The robot's pose.
     pub pose: Pose,
+    /// The pose the regulator tracked with: the estimate from the sensor's readings.
+    pub estimate: Pose,
     pub z: Vec2,
     pub z_d: Vec2,
     pub e: Vec2,
@@ -134,8 +143,9 @@ impl Scenario {
 }
 
 /// Runs the scenario: plans at t0 from the start pose (unless the controller needs no
-/// plan), then closes the loop, replanning at each sample when it is due. The values are taken as they are: `parameters::simulate`
-/// checks them first (a scenario of at least one step, every value within its rule).
+/// plan), then closes the loop through the sensor and the estimate, replanning when it
+/// is due. The values are taken as they are: `parameters::simulate` checks them first
+/// (a scenario of at least one step, every value within its rule).
 pub fn run(scenario: &Scenario) -> Result<Outcome, Error> {
     let steps = scenario.steps() as usize;
     let (mut regulator, plan) = Regulator::start(&scenario.config, scenario.start, scenario.start_time)?;
@@ -144,19 +154,26 @@ pub fn run(scenario: &Scenario) -> Result<Outcome, Error> {
     let mut motion = Motion::at_rest(scenario.start);
     let mut trajectory = Vec::with_capacity(steps + 1);
     let mut replans = Vec::new();
+    let mut sampler = Sampler::new(scenario.start_time);
+    let mut estimator = Estimator::new(scenario.config.estimator, scenario.start_time, scenario.start);
     for k in 0..=steps {
         let t = scenario.start_time + k as f64 * h;
-        let pose = motion.pose;
-        if let Some(attempt) = regulator.replan_if_due(&scenario.config, t, &pose) {
+        let reading = sampler.read(&scenario.sensor, t, motion.pose);
+        estimator.observe(t, reading.pose);
+        let estimate = estimator.estimate();
+        if let Some(attempt) = regulator.replan_if_due(&scenario.config, t, &estimate) {
             replans.push(Replan { t, cause: attempt.cause, path: attempt.plan.ok().map(|p| p.chosen) });
         }
-        let tracking = regulator.track(t, &pose);
+        let tracking = regulator.track(t, &estimate);
         let command = regulator.command(&tracking);
         let e = tracking.sample.e;
-        trajectory.push(Record { t, pose, z: tracking.z, z_d: tracking.z_d, e, command });
+        let pose = motion.pose;
+        trajectory.push(Record { t, pose, estimate, z: tracking.z, z_d: tracking.z_d, e, command });
         if k < steps {
+            sampler.commit(&scenario.sensor, t, motion.pose, reading);
             motion = scenario.plant.step(motion, t, h, command, scenario.push_at(t));
             regulator.advance(&tracking, h);
+            estimator.predict(command, h);
         }
     }
     let summary = Summary { replans: replans.len(), ..summarize(scenario, &regulator, &trajectory) };
