@@ -61,8 +61,9 @@ pub struct Continuation {
 /// (the same curve, whose sigma is then affine in the old one) gives back the rest of
 /// the old law exactly, however often it is replanned: the old law's remainder is the
 /// quintic of the same six conditions.
+///
+/// Serialized tagged: the FMU state's format (postcard) is not self-describing.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
 pub enum Law {
     Fresh(TimeLaw),
     Continued { beta: f64, gamma: f64 },

@@ -140,8 +140,10 @@ def steps(reg, t0, n, h=0.01):
     return out
 
 
-def test_fmu_state_round_trips_exactly():
-    reg = initialized(controller=2)
+@pytest.mark.parametrize("settings", [{}, {"replan_period": 0.5, "pose_sigma_xy": 0.01, "pose_period": 0.1,
+                                             "pose_latency": 0.05}], ids=["defaults", "replanning and estimate"])
+def test_fmu_state_round_trips_exactly(settings):
+    reg = initialized(controller=2, **settings)
     steps(reg, 0.0, 100)
     state = reg.fmu.getFMUstate()
     first = steps(reg, 1.0, 100)

@@ -16,7 +16,9 @@ use posereg::numerics::geometry::wrap;
 use posereg::parameters::codes::describe;
 use posereg::parameters::table::{MEASURED_POSE, REGULATOR};
 use posereg::runtime::regulator::{Attempt, Tracking, MAX_CORRECTION};
-use posereg::{Assessed, Command, Config, Direction, Enumeration, Family, Pose, Regulator, PAPER_START};
+use posereg::{
+    Assessed, Command, Config, Direction, Enumeration, Estimator, EstimatorSpec, Family, Pose, Regulator, PAPER_START,
+};
 use posereg_fmi::{variables, Causality, UNITS};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -52,6 +54,10 @@ struct Outputs {
     tracking: Option<Tracking>,
     theta_error: f64,
     chosen: Chosen,
+    /// The pose tracked with (the inputs themselves unless `pose_*` say otherwise) and
+    /// the estimated disturbances (d1 m/s, d2 rad/s).
+    estimate: Pose,
+    disturbance: (f64, f64),
 }
 
 /// A plan, the pose it was made from and the outputs that describe it.
@@ -71,6 +77,9 @@ pub struct PoseRegulator {
     planned: Option<Planned>,
     /// The experiment's start time: tau counts from it.
     start_time: f64,
+    /// The estimate of the pose from the inputs (`control::estimator`), restarted with
+    /// every plan from scratch.
+    estimator: Estimator,
     /// Steps taken (counted up to 2): the plan follows the pose inputs until the first
     /// step, and once more at the second communication point after a jump (`Late`).
     steps: u8,
@@ -86,6 +95,7 @@ impl Default for PoseRegulator {
             pose: PAPER_START,
             planned: None,
             start_time: 0.0,
+            estimator: Estimator::new(EstimatorSpec::default(), 0.0, PAPER_START),
             steps: 0,
             out: Outputs::default(),
         }
@@ -122,9 +132,11 @@ impl PoseRegulator {
         Ok(regulator)
     }
 
-    /// Plans from the current pose and logs the plan and why it was made.
-    fn replan(&mut self, why: &str, log: &mut Log) -> Result<(), Problem> {
+    /// Plans from the current pose and logs the plan and why it was made; the estimate
+    /// starts again from the pose at `time`.
+    fn replan(&mut self, why: &str, time: f64, log: &mut Log) -> Result<(), Problem> {
         let regulator = self.plan(self.start_time)?;
+        self.estimator = Estimator::new(self.config.estimator, time, self.pose);
         let (x, y, theta, t0) = (self.pose.x, self.pose.y, self.pose.theta, self.start_time);
         match regulator.path() {
             Some(path) => log.event(format_args!(
@@ -145,16 +157,16 @@ impl PoseRegulator {
         Ok(())
     }
 
-    /// Replans mid-run from the pose inputs when `replan_period` or `replan_error` says
-    /// so (`Regulator::replan_if_due`) and logs it; a replan that finds no path keeps the
-    /// plan (an event, not an error).
-    fn replan_if_due(&mut self, time: f64, log: &mut Log) {
+    /// Replans mid-run from the estimated pose when `replan_period` or `replan_error`
+    /// says so (`Regulator::replan_if_due`) and logs it; a replan that finds no path keeps
+    /// the plan (an event, not an error).
+    fn replan_if_due(&mut self, time: f64, estimate: Pose, log: &mut Log) {
         let Some(planned) = self.planned.as_mut() else { return };
-        let Some(Attempt { cause, error, plan }) = planned.regulator.replan_if_due(&self.config, time, &self.pose)
+        let Some(Attempt { cause, error, plan }) = planned.regulator.replan_if_due(&self.config, time, &estimate)
         else {
             return;
         };
-        let (x, y, theta) = (self.pose.x, self.pose.y, self.pose.theta);
+        let (x, y, theta) = (estimate.x, estimate.y, estimate.theta);
         match plan {
             Ok(plan) => {
                 planned.chosen = Chosen::of(&planned.regulator);
@@ -173,19 +185,33 @@ impl PoseRegulator {
         }
     }
 
-    fn outputs(&self, regulator: &Regulator, chosen: Chosen, time: f64) -> Outputs {
-        let tracking = regulator.track(time, &self.pose);
+    /// The outputs at `time` from `estimate` with its `disturbance`.
+    fn outputs(
+        &self,
+        regulator: &Regulator,
+        chosen: Chosen,
+        time: f64,
+        estimate: Pose,
+        disturbance: (f64, f64),
+    ) -> Outputs {
+        let tracking = regulator.track(time, &estimate);
         Outputs {
             command: regulator.command(&tracking),
             tracking: Some(tracking),
             theta_error: wrap(self.pose.theta - self.config.goal.theta),
             chosen,
+            estimate,
+            disturbance,
         }
     }
 
     /// Before a plan exists: no motion, the reference on the robot.
     fn placeholder(&self) -> Outputs {
-        Outputs { theta_error: wrap(self.pose.theta - self.config.goal.theta), ..Outputs::default() }
+        Outputs {
+            theta_error: wrap(self.pose.theta - self.config.goal.theta),
+            estimate: self.pose,
+            ..Outputs::default()
+        }
     }
 
     /// A position output: from the tracking, or the robot's position before a plan.
@@ -265,13 +291,29 @@ impl Model for PoseRegulator {
             V::output("path_length", "Length of the chosen path")
                 .real_output("m", |m: &Self| m.out.chosen.path_length)
                 .discrete(),
+            V::output("x_est", "Estimated x of the axle centre, tracked with (x itself when pose_* are 0)")
+                .real_output("m", |m: &Self| m.out.estimate.x)
+                .feedthrough(),
+            V::output("y_est", "Estimated y of the axle centre, tracked with (y itself when pose_* are 0)")
+                .real_output("m", |m: &Self| m.out.estimate.y)
+                .feedthrough(),
+            V::output("theta_est", "Estimated heading, tracked with (theta itself when pose_* are 0)")
+                .real_output("rad", |m: &Self| m.out.estimate.theta)
+                .display_unit("deg")
+                .feedthrough(),
+            V::output("d1_est", "Estimated disturbance on v (0 when pose_* are 0)")
+                .real_output("m/s", |m: &Self| m.out.disturbance.0)
+                .feedthrough(),
+            V::output("d2_est", "Estimated disturbance on omega (0 when pose_* are 0)")
+                .real_output("rad/s", |m: &Self| m.out.disturbance.1)
+                .feedthrough(),
         ]);
         table
     }
 
     fn exit_initialization(&mut self, start_time: f64, log: &mut Log) -> Outcome<Problem> {
         self.start_time = start_time;
-        match self.replan("when initialization ended", log) {
+        match self.replan("when initialization ended", start_time, log) {
             Ok(()) => Ok(()),
             // masters that set no inputs during initialization, or their buffers' initial
             // zeros (the toolbox's container): the first communication point decides
@@ -301,14 +343,11 @@ impl Model for PoseRegulator {
                     ),
                     _ => None,
                 };
-                if why.is_none() {
-                    self.replan_if_due(time, log);
-                }
                 // a pose that allows no plan: fmpy's simulate_ssp gives 0 at the first point,
                 // which may be the goal, and reads the second point's outputs before it sets
                 // the inputs; the toolbox's container reads outputs before its first inputs.
                 // Logged as an event: such masters stop at an fmi2Warning.
-                if let Some(Err(e)) = why.map(|why| self.replan(why, log)) {
+                if let Some(Err(e)) = why.map(|why| self.replan(why, time, log)) {
                     match &self.planned {
                         Some(p) => log.event(format_args!(
                             "the pose inputs at t = {time} s allow no plan ({e}): keeping the plan made from \
@@ -320,13 +359,20 @@ impl Model for PoseRegulator {
                         )),
                     }
                 }
+                self.estimator.observe(time, self.pose);
+                let estimate = self.estimator.estimate();
+                if why.is_none() {
+                    self.replan_if_due(time, estimate, log);
+                }
                 match &self.planned {
-                    Some(planned) => self.outputs(&planned.regulator, planned.chosen, time),
+                    Some(planned) => {
+                        self.outputs(&planned.regulator, planned.chosen, time, estimate, self.estimator.disturbance())
+                    }
                     None => self.placeholder(),
                 }
             }
             Phase::Initialization => match self.plan(time) {
-                Ok(trial) => self.outputs(&trial, Chosen::of(&trial), time),
+                Ok(trial) => self.outputs(&trial, Chosen::of(&trial), time, self.pose, (0.0, 0.0)),
                 Err(e) => {
                     log.warning(format_args!("outputs hold still until the pose inputs allow a plan: {e}"));
                     self.placeholder()
@@ -353,6 +399,7 @@ impl Model for PoseRegulator {
             return Err(Failure::fatal(Problem::NotPlanned));
         };
         planned.regulator.advance(tracking, h);
+        self.estimator.predict(self.out.command, h);
         self.steps = self.steps.saturating_add(1).min(2);
         Ok(())
     }

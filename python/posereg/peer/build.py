@@ -28,7 +28,7 @@ def parameters():
     reference = posereg("plan")["chosen"]["reference"]
     defaults = {p["name"]: p["default"] for p in posereg("parameters")}
     curve, shape = reference["curve"], reference["shape"]
-    if reference["law"] != "Quintic" or "Axle" not in shape or defaults["controller"] != 1:
+    if reference["law"] != {"Fresh": "Quintic"} or "Axle" not in shape or defaults["controller"] != 1:
         sys.exit(f"the peer implements PIC on the axle shape with the quintic law, not {reference}")
     c1, c2, c3 = curve["c"]
     regulator = {
