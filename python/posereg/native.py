@@ -10,9 +10,9 @@ from posereg.master import Run
 
 def arguments(run: Run):
     """The CLI's arguments for `run`, each FMU's by its component's name (some names,
-    such as v_max and wheel_radius, both FMUs have)."""
+    such as v_max and wheel_radius, two FMUs have)."""
     args = []
-    for component, values in (("regulator", run.regulator), ("plant", run.plant)):
+    for component, values in (("regulator", run.regulator), ("plant", run.plant), ("sensor", run.sensor or {})):
         args += [f"{component}.{k}={v}" for k, v in values.items()]
     args += [f"step_size={run.step}", f"start_time={run.start}", f"stop_time={run.stop}"]
     args += [f"push={p.start}:{p.duration}:{p.vx}:{p.vy}" for p in run.pushes]

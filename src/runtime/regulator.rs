@@ -80,6 +80,8 @@ pub enum Cause {
 /// made (the current plan was kept).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Attempt {
+    /// When (s).
+    pub t: f64,
     pub cause: Cause,
     pub error: f64,
     pub plan: Result<Plan, Error>,
@@ -228,6 +230,15 @@ impl Regulator {
     /// replan (no admissible candidate) keeps the current plan: the run goes on, the
     /// error is the caller's to log.
     pub fn replan_if_due(&mut self, config: &Config, t: f64, pose: &Pose) -> Option<Attempt> {
+        let attempt = self.replan_due(config, t, pose)?;
+        self.adopt(&attempt);
+        Some(attempt)
+    }
+
+    /// The replan `replan_if_due` would make, without making it: an FMU decides at a
+    /// communication point, whose inputs a master may still set again, and adopts it
+    /// when it steps.
+    pub fn replan_due(&self, config: &Config, t: f64, pose: &Pose) -> Option<Attempt> {
         if config.replan.is_off() {
             return None;
         }
@@ -252,7 +263,6 @@ impl Regulator {
         } else {
             return None;
         };
-        self.planned_at = t;
         let direction_mode = match self.point.direction {
             Direction::Forward => DirectionMode::Forward,
             Direction::Backward => DirectionMode::Backward,
@@ -261,10 +271,15 @@ impl Regulator {
         request.tau = arrival - t;
         request.options.direction_mode = direction_mode;
         let plan = replan(&request, path, &reference.continuation(t));
-        if let Ok(plan) = &plan {
+        Some(Attempt { t, cause, error: e, plan })
+    }
+
+    /// Takes the attempt's plan, if it made one; the next attempt counts from it either way.
+    pub fn adopt(&mut self, attempt: &Attempt) {
+        self.planned_at = attempt.t;
+        if let Ok(plan) = &attempt.plan {
             self.guide = Guide::Path { reference: plan.reference, path: plan.chosen };
         }
-        Some(Attempt { cause, error: e, plan })
     }
 
     /// The tracking quantities at `t`: for PIC and STC of the controlled point and

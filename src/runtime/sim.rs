@@ -148,14 +148,16 @@ impl Scenario {
 /// (a scenario of at least one step, every value within its rule).
 pub fn run(scenario: &Scenario) -> Result<Outcome, Error> {
     let steps = scenario.steps() as usize;
-    let (mut regulator, plan) = Regulator::start(&scenario.config, scenario.start, scenario.start_time)?;
+    let mut sampler = Sampler::new(scenario.start_time);
+    // the plan and the estimate start from what the sensor shows at t0, as in an FMI master
+    let first = sampler.read(&scenario.sensor, scenario.start_time, scenario.start).pose;
+    let (mut regulator, plan) = Regulator::start(&scenario.config, first, scenario.start_time)?;
     let h = scenario.step_size;
     // the robot starts at rest (what the actuators deliver is part of the plant's state)
     let mut motion = Motion::at_rest(scenario.start);
     let mut trajectory = Vec::with_capacity(steps + 1);
     let mut replans = Vec::new();
-    let mut sampler = Sampler::new(scenario.start_time);
-    let mut estimator = Estimator::new(scenario.config.estimator, scenario.start_time, scenario.start);
+    let mut estimator = Estimator::new(scenario.config.estimator, scenario.start_time, first);
     for k in 0..=steps {
         let t = scenario.start_time + k as f64 * h;
         let reading = sampler.read(&scenario.sensor, t, motion.pose);

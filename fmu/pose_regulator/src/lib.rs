@@ -7,7 +7,7 @@
 //! there is, and without one the outputs hold still until the first step, which is then
 //! the error. Afterwards every communication point gives commands from the current pose (direct
 //! feedthrough), replanning from it when `replan_period` or `replan_error` says so
-//! (`Regulator::replan_if_due`; off by default), and each step advances the tracker's integral state (METHOD.md sections
+//! (`Regulator::replan_due`, adopted by the step; off by default), and each step advances the tracker's integral state (METHOD.md sections
 //! 4 to 9; the baselines of section 13, `controller` 3 and 4, have none, and 4 plans
 //! nothing). Its parameters and inputs are the core's descriptors (`posereg::parameters`).
 
@@ -80,6 +80,10 @@ pub struct PoseRegulator {
     /// The estimate of the pose from the inputs (`control::estimator`), restarted with
     /// every plan from scratch.
     estimator: Estimator,
+    /// A replan decided at this communication point, which the step adopts (not part of
+    /// the FMU state: a restored state recalculates it).
+    #[serde(skip)]
+    pending: Option<(Attempt, Planned)>,
     /// Steps taken (counted up to 2): the plan follows the pose inputs until the first
     /// step, and once more at the second communication point after a jump (`Late`).
     steps: u8,
@@ -96,6 +100,7 @@ impl Default for PoseRegulator {
             planned: None,
             start_time: 0.0,
             estimator: Estimator::new(EstimatorSpec::default(), 0.0, PAPER_START),
+            pending: None,
             steps: 0,
             out: Outputs::default(),
         }
@@ -157,30 +162,34 @@ impl PoseRegulator {
         Ok(())
     }
 
-    /// Replans mid-run from the estimated pose when `replan_period` or `replan_error`
-    /// says so (`Regulator::replan_if_due`) and logs it; a replan that finds no path keeps
-    /// the plan (an event, not an error).
-    fn replan_if_due(&mut self, time: f64, estimate: Pose, log: &mut Log) {
-        let Some(planned) = self.planned.as_mut() else { return };
-        let Some(Attempt { cause, error, plan }) = planned.regulator.replan_if_due(&self.config, time, &estimate)
-        else {
-            return;
-        };
+    /// The replan due at `time` from the estimated pose (`replan_period`,
+    /// `replan_error`; `Regulator::replan_due`), with the plan it leaves: adopted by the
+    /// step, as the inputs may still be set again at this communication point.
+    fn replan_due(&self, time: f64, estimate: Pose) -> Option<(Attempt, Planned)> {
+        let planned = self.planned.as_ref()?;
+        let attempt = planned.regulator.replan_due(&self.config, time, &estimate)?;
+        let mut regulator = planned.regulator.clone();
+        regulator.adopt(&attempt);
+        let next = Planned { chosen: Chosen::of(&regulator), regulator, from: planned.from };
+        Some((attempt, next))
+    }
+
+    /// Logs a replan the step adopts; one that found no path kept the plan (an event,
+    /// not an error).
+    fn log_replan(attempt: &Attempt, estimate: Pose, log: &mut Log) {
+        let Attempt { t, cause, error, plan } = attempt;
         let (x, y, theta) = (estimate.x, estimate.y, estimate.theta);
         match plan {
-            Ok(plan) => {
-                planned.chosen = Chosen::of(&planned.regulator);
-                log.event(format_args!(
-                    "replanned ({cause:?}, |e| = {error:.3e} m) at t = {time} s from ({x}, {y}, {theta} rad): {} \
-                     path, phi = {:.1} deg, {:.3} m",
-                    plan.chosen.spec.family.label(),
-                    plan.chosen.start_angle().to_degrees(),
-                    plan.chosen.length
-                ));
-            }
+            Ok(plan) => log.event(format_args!(
+                "replanned ({cause:?}, |e| = {error:.3e} m) at t = {t} s from ({x}, {y}, {theta} rad): {} path, \
+                 phi = {:.1} deg, {:.3} m",
+                plan.chosen.spec.family.label(),
+                plan.chosen.start_angle().to_degrees(),
+                plan.chosen.length
+            )),
             Err(e) => log.event(format_args!(
-                "no replan ({cause:?}, |e| = {error:.3e} m) at t = {time} s from ({x}, {y}, {theta} rad): {e}; \
-                 keeping the plan"
+                "no replan ({cause:?}, |e| = {error:.3e} m) at t = {t} s from ({x}, {y}, {theta} rad): {e}; keeping \
+                 the plan"
             )),
         }
     }
@@ -361,10 +370,8 @@ impl Model for PoseRegulator {
                 }
                 self.estimator.observe(time, self.pose);
                 let estimate = self.estimator.estimate();
-                if why.is_none() {
-                    self.replan_if_due(time, estimate, log);
-                }
-                match &self.planned {
+                self.pending = why.is_none().then(|| self.replan_due(time, estimate)).flatten();
+                match self.pending.as_ref().map(|(_, next)| next).or(self.planned.as_ref()) {
                     Some(planned) => {
                         self.outputs(&planned.regulator, planned.chosen, time, estimate, self.estimator.disturbance())
                     }
@@ -389,11 +396,15 @@ impl Model for PoseRegulator {
         Ok(())
     }
 
-    fn do_step(&mut self, _time: f64, h: f64, _log: &mut Log) -> Outcome<Problem> {
+    fn do_step(&mut self, _time: f64, h: f64, log: &mut Log) -> Outcome<Problem> {
         // the layer calculated the outputs at this communication point first
         if self.planned.is_none() {
             // the layer's calculate found no plan at this point: say why
             return Err(self.plan(self.start_time).err().map_or(Failure::fatal(Problem::NotPlanned), Failure::from));
+        }
+        if let Some((attempt, next)) = self.pending.take() {
+            Self::log_replan(&attempt, self.out.estimate, log);
+            self.planned = Some(next);
         }
         let (Some(planned), Some(tracking)) = (self.planned.as_mut(), self.out.tracking.as_ref()) else {
             return Err(Failure::fatal(Problem::NotPlanned));
