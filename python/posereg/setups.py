@@ -36,3 +36,9 @@ SENSOR_LABELS = {"ideal": "ideal", "mocap": "motion capture (1 mm, 0.1 deg, 100 
 def sensor(name, seed):
     """The sensor's parameters with its noise seed, or None for the ideal one."""
     return None if SENSORS[name] is None else {**SENSORS[name], "seed": seed}
+
+
+def told(name):
+    """PoseRegulator's pose_* parameters for the sensor: what it is told of its inputs."""
+    spec = SENSORS[name] or {}
+    return {f"pose_{k}": spec[k] for k in ("sigma_xy", "sigma_theta", "period", "latency") if k in spec}

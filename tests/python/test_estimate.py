@@ -18,13 +18,6 @@ ESTIMATE = ("x_est", "y_est", "theta_est", "d1_est", "d2_est")
 PAPER = {"d1": 0.1, "d2": -0.1}
 
 
-def told(sensor):
-    """The regulator's pose_* parameters for a sensor of the vehicle table."""
-    spec = setups.SENSORS[sensor]
-    return {"pose_sigma_xy": spec["sigma_xy"], "pose_sigma_theta": spec["sigma_theta"],
-            "pose_period": spec["period"], "pose_latency": spec["latency"]}
-
-
 def loop_with_estimates(run):
     """The run through the FMUs, with (truth, measured, estimate, d estimate) at each point.
     It reads the regulator's outputs after each step, before the master sets the new pose
@@ -54,8 +47,8 @@ def test_with_the_defaults_the_estimate_is_the_input():
 
 
 RUNS = {
-    "gps told": Run(regulator=told("gps"), plant=PAPER, sensor=setups.sensor("gps", 3)),
-    "mocap told": Run(regulator={**told("mocap"), "controller": 2}, plant=PAPER, sensor=setups.sensor("mocap", 4)),
+    "gps told": Run(regulator=setups.told("gps"), plant=PAPER, sensor=setups.sensor("gps", 3)),
+    "mocap told": Run(regulator={**setups.told("mocap"), "controller": 2}, plant=PAPER, sensor=setups.sensor("mocap", 4)),
     "replanning after a push": Run(regulator={"replan_period": 1.0, "replan_error": 0.02, "theta_goal": 2.6},
                                    plant=PAPER, pushes=[Push(10.0, 1.0, 0.0, 0.2)]),
 }

@@ -5,7 +5,9 @@ FMUs and the project's master, in a process pool. Writes OUT/runs.csv (one row a
 OUT/table.md (per vehicle, sensor and controller), OUT/paths_<vehicle>.png and
 OUT/errors.png.
 
-    python -m posereg.vehicles.table [--workers 2] [--vehicle ...] [--sensor ...] [--scenarios N]
+    python -m posereg.vehicles.table [--workers 2] [--vehicle ...] [--sensor ...] [--scenarios N] [--untold]
+
+The regulator is told each sensor's specs (its pose_* parameters) unless --untold.
 """
 
 import argparse
@@ -20,7 +22,7 @@ from dataclasses import dataclass
 
 from posereg import paths
 from posereg.master import ROW, Loop, Run, instances, sensor_instance, summary
-from posereg.setups import CONTROLLERS, PLANTS, SENSORS, sensor
+from posereg.setups import CONTROLLERS, PLANTS, SENSORS, sensor, told
 
 PAPER_GAINS = {"kp": 1.5, "ki": 1.5, "k1": 0.6, "k2": 0.03}
 FOUR_GOALS_DEG = (0.0, 150.0, 220.0, 315.0)
@@ -59,13 +61,14 @@ def scenarios():
     return out
 
 
-def run_of(scenario, index, vehicle, sensor_name, controller):
-    """The master's Run; the sensor's noise seed is the scenario's index + 1."""
+def run_of(scenario, index, vehicle, sensor_name, controller, tell=True):
+    """The master's Run; the sensor's noise seed is the scenario's index + 1. With `tell`
+    the regulator is told the sensor's specs (its pose_* parameters)."""
     x0, y0, t0 = scenario.start
     xg, yg, tg = scenario.goal
     plant = PLANTS[vehicle]
     regulator = {"x_goal": xg, "y_goal": yg, "theta_goal": math.radians(tg), "tau": scenario.tau,
-                 "controller": CONTROLLERS[controller], **plant.limits,
+                 "controller": CONTROLLERS[controller], **plant.limits, **(told(sensor_name) if tell else {}),
                  **{k: v * scenario.gains for k, v in PAPER_GAINS.items()}}
     return Run(regulator=regulator, plant={"x0": x0, "y0": y0, "theta0": math.radians(t0), **plant.parameters},
                step=scenario.step, stop=scenario.tau + 2.0, sensor=sensor(sensor_name, index + 1))
@@ -73,8 +76,8 @@ def run_of(scenario, index, vehicle, sensor_name, controller):
 
 def execute(task):
     """One run in a pool process: (row, path as [(x, y)])."""
-    run_index, index, scenario, vehicle, sensor_name, controller, fmu_dir = task
-    run = run_of(scenario, index, vehicle, sensor_name, controller)
+    run_index, index, scenario, vehicle, sensor_name, controller, fmu_dir, tell = task
+    run = run_of(scenario, index, vehicle, sensor_name, controller, tell)
     row = {"run": run_index, "scenario": scenario.name, "vehicle": vehicle, "sensor": sensor_name,
            "controller": controller, "x0": scenario.start[0], "y0": scenario.start[1],
            "theta0_deg": scenario.start[2], "x_goal": scenario.goal[0], "y_goal": scenario.goal[1],
@@ -106,20 +109,20 @@ def execute(task):
     return row, path
 
 
-def tasks(fmu_dir, vehicles, sensors, controllers, count):
+def tasks(fmu_dir, vehicles, sensors, controllers, count, tell):
     out = []
     for index, scenario in enumerate(scenarios()[:count]):
         for vehicle in vehicles:
             for sensor_name in sensors:
                 for controller in controllers:
-                    out.append((len(out), index, scenario, vehicle, sensor_name, controller, fmu_dir))
+                    out.append((len(out), index, scenario, vehicle, sensor_name, controller, fmu_dir, tell))
     return out
 
 
 def run_all(fmu_dir, vehicles=tuple(PLANTS), sensors=tuple(SENSORS), controllers=tuple(CONTROLLERS), count=None,
-            workers=2):
+            workers=2, tell=True):
     """Every run, in `workers` processes: (rows, paths) in run order."""
-    todo = tasks(pathlib.Path(fmu_dir), vehicles, sensors, controllers, count)
+    todo = tasks(pathlib.Path(fmu_dir), vehicles, sensors, controllers, count, tell)
     with ProcessPoolExecutor(workers) as pool:
         results = []
         for n, result in enumerate(pool.map(execute, todo), 1):
@@ -145,6 +148,7 @@ def main():
     p.add_argument("--controller", nargs="+", choices=list(CONTROLLERS), default=list(CONTROLLERS))
     p.add_argument("--scenarios", type=int, help="the first N scenarios only")
     p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--untold", action="store_true", help="the regulator is not told the sensor's specs")
     p.add_argument("--target", default=str(paths.TARGET), help="the build directory (its fmu/)")
     p.add_argument("--out", help="output directory (default: TARGET/vehicles)")
     a = p.parse_args()
@@ -152,7 +156,7 @@ def main():
     out = pathlib.Path(a.out) if a.out else target / "vehicles"
     out.mkdir(parents=True, exist_ok=True)
     started = time.monotonic()
-    rows, runs = run_all(target / "fmu", a.vehicle, a.sensor, a.controller, a.scenarios, a.workers)
+    rows, runs = run_all(target / "fmu", a.vehicle, a.sensor, a.controller, a.scenarios, a.workers, not a.untold)
     write_csv(out / "runs.csv", rows)
     (out / "table.md").write_text(report.table(rows))
     pictures.draw(rows, runs, out)
