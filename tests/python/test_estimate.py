@@ -7,12 +7,9 @@ goal is reached; replanning gives the native run too."""
 import math
 
 import pytest
-from fmpy.fmi1 import FMICallException
 
 from posereg import native, setups
-from posereg.fmu import Slave
 from posereg.master import POSE, Loop, Push, Run, instances, sensor_instance
-from posereg.paths import REGULATOR
 
 ESTIMATE = ("x_est", "y_est", "theta_est", "d1_est", "d2_est")
 PAPER = {"d1": 0.1, "d2": -0.1}
@@ -74,14 +71,3 @@ def test_the_estimate_is_closer_to_the_truth_than_the_measurement():
           f"d estimated ({d1:.4f}, {d2:.4f})")
     assert estimated < 0.5 * measured
     assert d1 == pytest.approx(0.1, abs=0.03) and d2 == pytest.approx(-0.1, abs=0.03)
-
-
-@pytest.mark.parametrize("name,value,rule", [("pose_latency", 1.5, "[0, 1] s"), ("pose_sigma_xy", -1.0, "[0, 1000] m"),
-                                             ("replan_period", -1.0, "[0, 1e7] s")])
-def test_bad_estimate_and_replan_parameters_are_refused_by_name(name, value, rule, capsys):
-    reg = Slave(REGULATOR, "reg")
-    with pytest.raises(FMICallException):
-        reg.set(**{name: value})
-    out = capsys.readouterr().out
-    assert f"invalid parameter {name} = " in out and rule in out, out
-    reg.fmu.freeInstance()

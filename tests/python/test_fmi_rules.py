@@ -67,7 +67,12 @@ def test_bad_parameters_are_named(capsys):
                                  ("phi_step", 0.0, "invalid parameter phi_step = 0"),
                                  ("k1", -1.0, "invalid parameter k1 = -1"),
                                  ("ky", -1.0, "invalid parameter ky = -1"),
-                                 ("h_theta", 2e4, "invalid parameter h_theta = 20000")]:
+                                 ("h_theta", 2e4, "invalid parameter h_theta = 20000"),
+                                 ("pose_latency", 1.5, "invalid parameter pose_latency = 1.5: it must be a number in "
+                                                       "[0, 1] s"),
+                                 ("pose_sigma_xy", -1.0, "invalid parameter pose_sigma_xy = -1"),
+                                 ("replan_period", -1.0, "invalid parameter replan_period = -1"),
+                                 ("a_max", -1.0, "invalid parameter a_max = -1")]:
         reg = Slave(REGULATOR, "reg")
         fails(lambda: reg.set(**{name: value}), capsys, f"[ERROR] fmi2SetReal: '{name}': {message}")
         reg.fmu.reset()

@@ -5,7 +5,7 @@ FMUs and the project's master, in a process pool. Writes OUT/runs.csv (one row a
 OUT/table.md (per vehicle, sensor and controller), OUT/paths_<vehicle>.png and
 OUT/errors.png.
 
-    python -m posereg.vehicles.table [--workers 2] [--vehicle ...] [--sensor ...] [--scenarios N] [--untold]
+    python -m posereg.vehicles.table [--workers 2] [--vehicle ...] [--sensor ...] [--scenarios N] [--untold] [--set NAME=VALUE ...]
 
 The regulator is told each sensor's specs (its pose_* parameters) unless --untold.
 """
@@ -61,23 +61,24 @@ def scenarios():
     return out
 
 
-def run_of(scenario, index, vehicle, sensor_name, controller, tell=True):
+def run_of(scenario, index, vehicle, sensor_name, controller, tell=True, extra=None):
     """The master's Run; the sensor's noise seed is the scenario's index + 1. With `tell`
-    the regulator is told the sensor's specs (its pose_* parameters)."""
+    the regulator is told the sensor's specs (its pose_* parameters); `extra`: further
+    regulator parameters."""
     x0, y0, t0 = scenario.start
     xg, yg, tg = scenario.goal
     plant = PLANTS[vehicle]
     regulator = {"x_goal": xg, "y_goal": yg, "theta_goal": math.radians(tg), "tau": scenario.tau,
                  "controller": CONTROLLERS[controller], **plant.limits, **(told(sensor_name) if tell else {}),
-                 **{k: v * scenario.gains for k, v in PAPER_GAINS.items()}}
+                 **{k: v * scenario.gains for k, v in PAPER_GAINS.items()}, **(extra or {})}
     return Run(regulator=regulator, plant={"x0": x0, "y0": y0, "theta0": math.radians(t0), **plant.parameters},
                step=scenario.step, stop=scenario.tau + 2.0, sensor=sensor(sensor_name, index + 1))
 
 
 def execute(task):
     """One run in a pool process: (row, path as [(x, y)])."""
-    run_index, index, scenario, vehicle, sensor_name, controller, fmu_dir, tell = task
-    run = run_of(scenario, index, vehicle, sensor_name, controller, tell)
+    run_index, index, scenario, vehicle, sensor_name, controller, fmu_dir, tell, extra = task
+    run = run_of(scenario, index, vehicle, sensor_name, controller, tell, extra)
     row = {"run": run_index, "scenario": scenario.name, "vehicle": vehicle, "sensor": sensor_name,
            "controller": controller, "x0": scenario.start[0], "y0": scenario.start[1],
            "theta0_deg": scenario.start[2], "x_goal": scenario.goal[0], "y_goal": scenario.goal[1],
@@ -109,20 +110,20 @@ def execute(task):
     return row, path
 
 
-def tasks(fmu_dir, vehicles, sensors, controllers, count, tell):
+def tasks(fmu_dir, vehicles, sensors, controllers, count, tell, extra):
     out = []
     for index, scenario in enumerate(scenarios()[:count]):
         for vehicle in vehicles:
             for sensor_name in sensors:
                 for controller in controllers:
-                    out.append((len(out), index, scenario, vehicle, sensor_name, controller, fmu_dir, tell))
+                    out.append((len(out), index, scenario, vehicle, sensor_name, controller, fmu_dir, tell, extra))
     return out
 
 
 def run_all(fmu_dir, vehicles=tuple(PLANTS), sensors=tuple(SENSORS), controllers=tuple(CONTROLLERS), count=None,
-            workers=2, tell=True):
+            workers=2, tell=True, extra=None):
     """Every run, in `workers` processes: (rows, paths) in run order."""
-    todo = tasks(pathlib.Path(fmu_dir), vehicles, sensors, controllers, count, tell)
+    todo = tasks(pathlib.Path(fmu_dir), vehicles, sensors, controllers, count, tell, extra)
     with ProcessPoolExecutor(workers) as pool:
         results = []
         for n, result in enumerate(pool.map(execute, todo), 1):
@@ -149,6 +150,7 @@ def main():
     p.add_argument("--scenarios", type=int, help="the first N scenarios only")
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--untold", action="store_true", help="the regulator is not told the sensor's specs")
+    p.add_argument("--set", nargs="+", default=[], metavar="NAME=VALUE", help="further regulator parameters")
     p.add_argument("--target", default=str(paths.TARGET), help="the build directory (its fmu/)")
     p.add_argument("--out", help="output directory (default: TARGET/vehicles)")
     a = p.parse_args()
@@ -156,7 +158,9 @@ def main():
     out = pathlib.Path(a.out) if a.out else target / "vehicles"
     out.mkdir(parents=True, exist_ok=True)
     started = time.monotonic()
-    rows, runs = run_all(target / "fmu", a.vehicle, a.sensor, a.controller, a.scenarios, a.workers, not a.untold)
+    extra = {name: float(value) for name, value in (s.split("=", 1) for s in a.set)}
+    rows, runs = run_all(target / "fmu", a.vehicle, a.sensor, a.controller, a.scenarios, a.workers, not a.untold,
+                         extra)
     write_csv(out / "runs.csv", rows)
     (out / "table.md").write_text(report.table(rows))
     pictures.draw(rows, runs, out)
