@@ -43,15 +43,13 @@ fn replanning(c: &mut Criterion) {
     c.bench_function("replan: warm, mid-run, 2 cm and 2 deg off the plan", |b| {
         b.iter(|| replan(black_box(&request), black_box(&first.chosen), &from).unwrap())
     });
-    // the worst: a previous candidate singular at the new goal heading (C_y in the
-    // paper's frame, goal at 90 deg) falls back to the full plan, limits checked
-    let mut previous = first.chosen;
-    (previous.spec.family, previous.spec.frame) = (Family::Cy, 0.0);
-    request.goal.theta = 90f64.to_radians();
-    request.options.limits.v_max = 100.0;
-    assert!(replan(&request, &previous, &from).unwrap().candidates.len() > 200, "a fallback");
-    c.bench_function("replan: fallback to the full plan (6 frames), limits checked", |b| {
-        b.iter(|| replan(black_box(&request), black_box(&previous), &from).unwrap())
+    // the worst: nothing admissible near the previous candidate, nor in the rest of its
+    // frame, every candidate's limits checked (v_max far too low: TauTooShort)
+    request.options.limits.v_max = 0.01;
+    let attempt = replan(&request, &first.chosen, &from);
+    assert!(matches!(attempt, Err(posereg::planning::error::Error::TauTooShort { .. })), "{attempt:?}");
+    c.bench_function("replan: nothing fits, the previous frame's 42 candidates' limits checked", |b| {
+        b.iter(|| replan(black_box(&request), black_box(&first.chosen), &from))
     });
 }
 

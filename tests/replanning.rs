@@ -148,7 +148,7 @@ fn a_replan_keeps_the_integral_states_and_the_paper_planner_never_replans() {
 }
 
 #[test]
-fn a_failed_replan_keeps_the_plan_and_a_failed_warm_start_falls_back() {
+fn a_failed_replan_keeps_the_plan_and_a_failed_warm_start_falls_back_to_its_frame() {
     let mut s = scenario(150.0, every(1.0));
     s.config.planner.limits.v_max = 0.5;
     let (mut regulator, _) = posereg::start(&s.config, s.start, 0.0).unwrap();
@@ -166,5 +166,14 @@ fn a_failed_replan_keeps_the_plan_and_a_failed_warm_start_falls_back() {
     (previous.spec.family, previous.spec.frame) = (posereg::Family::Cy, 0.0);
     let full = posereg::plan(s.start, &config, 0.0).unwrap();
     let fallback = replan(&config.request(s.start, 0.0), &previous, &first.reference.continuation(0.0)).unwrap();
-    assert_eq!((fallback.candidates.len(), fallback.chosen.spec), (full.candidates.len(), full.chosen.spec));
+    // the previous frame's best, never the other frames'
+    let best = full
+        .candidates
+        .iter()
+        .filter_map(posereg::Candidate::assessed)
+        .filter(|a| a.spec.frame == 0.0 && a.verdict == posereg::planning::candidate::Verdict::Admissible)
+        .map(|a| a.cost)
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!((fallback.chosen.spec.frame, fallback.chosen.cost), (0.0, best));
+    assert!(fallback.candidates.len() < full.candidates.len() / 4, "{}", fallback.candidates.len());
 }

@@ -238,18 +238,24 @@ pub fn plan(request: &Request) -> Result<Plan, Error> {
 /// (`Reference::continuation`) in `Law::Continued`. Warm-started: the previous
 /// candidate's neighbourhood (`Task::neighbourhood`: its family, frame and pass, phi
 /// near the previous phi and along the heading) is assessed first and its best
-/// admissible candidate accepted; only when none is admissible does it fall back to
-/// the full `plan`'s search.
+/// admissible candidate accepted; when none is admissible, the rest of the previous
+/// frame. Never all six frames: a replan corrects a drift from a plan that was
+/// admissible, and the full search with the limits checked costs a few ms, more than a
+/// step may take; when nothing near the current plan fits, the caller keeps it.
 pub fn replan(request: &Request, previous: &Assessed, from: &Continuation) -> Result<Plan, Error> {
     let task = Task::new(request, Some(*from));
-    let warm = task.neighbourhood(&previous.spec);
-    match select(&warm) {
-        Some((selected, chosen)) => {
-            let reference = task.reference(chosen.curve, chosen.spec.pass);
-            Ok(Plan { candidates: warm, selected, chosen, reference })
-        }
-        None => task.plan(),
+    let mut candidates = task.neighbourhood(&previous.spec);
+    let mut closest = f64::INFINITY;
+    if select(&candidates).is_none() {
+        task.frame(previous.spec.frame, &mut candidates, &mut closest);
     }
+    if candidates.is_empty() {
+        return Err(Error::StartOnGoal { distance: closest });
+    }
+    let (selected, chosen) =
+        select(&candidates).ok_or_else(|| no_candidate(&candidates, request.options.length_factor, request.tau))?;
+    let reference = task.reference(chosen.curve, chosen.spec.pass);
+    Ok(Plan { candidates, selected, chosen, reference })
 }
 
 impl Task {
