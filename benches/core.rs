@@ -5,7 +5,6 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use posereg::control::sample::Sample;
-use posereg::planning::path::Family;
 use posereg::planning::planner::replan;
 use posereg::robot::actuators::Actuators;
 use posereg::robot::plant::{Disturbance, Motion};
