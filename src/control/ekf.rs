@@ -19,19 +19,37 @@ use serde::{Deserialize, Serialize};
 const N: usize = 5;
 
 /// Process noise, as white-noise densities (variance per second) whose integral over a
-/// step is added to the covariance. The model is exact for the plant the regulator was
-/// designed for (constant disturbances, ideal actuators), so these stand for what it
-/// leaves out on a real robot and in the other plants: wheel slip, actuator lags and
-/// saturation, world-frame pushes (a random walk of the position, 1 cm in a second);
-/// a heading drift (5 mrad in a second); and disturbances that wander (a random walk of
-/// d, 0.02 m/s and 0.02 rad/s in a second). Chosen on the paper's closed loop with a
-/// 1 cm, 2 mrad sensor at 10 Hz, 50 ms late (tests/estimator.rs): less noise smooths
-/// more where the model is exact and lags more behind a sinusoidal d or a push.
-const POSITION_NOISE: f64 = 0.01 * 0.01; // m^2 / s
-const HEADING_NOISE: f64 = 0.005 * 0.005; // rad^2 / s
-const D1_NOISE: f64 = 0.02 * 0.02; // (m/s)^2 / s
-const D2_NOISE: f64 = 0.02 * 0.02; // (rad/s)^2 / s
-const PROCESS_NOISE: [f64; N] = [POSITION_NOISE, POSITION_NOISE, HEADING_NOISE, D1_NOISE, D2_NOISE];
+/// step is added to the covariance, each a small floor at rest plus a part that grows
+/// with the motion the filter believes, |v + d1| and |omega + d2| (a variance per metre
+/// travelled or radian turned). The model is exact for the plant the regulator was
+/// designed for (constant disturbances, ideal actuators), so the noise stands for what it
+/// leaves out on a real robot and in the other plants, which comes with motion: wheel
+/// slip, actuator lags and saturation (position 3 mm and heading 1 mrad per metre or
+/// radian), disturbances that change with the motion (d 4.5 mm/s or mrad/s per metre or
+/// radian). At rest (the end of a run, where the commands only cancel d and so are not
+/// 0) little is left out, and the filter averages every sample there: a 1 cm GPS at
+/// 10 Hz settles to a few mm, where noise sized for motion (the first tuning's 1 cm in
+/// a second) kept it near the sensor's own 1 cm and the regulator chased it. The floors
+/// keep the covariance from collapsing over a long rest; pushes beyond them are the
+/// gate's (a run of refusals resets). Chosen on the vehicle table's scenarios with a
+/// GPS + compass and a motion-capture sensor, checked beyond the model in
+/// tests/estimator.rs (lags, oscillating d), where the estimate stays as good.
+const POSITION_AT_REST: f64 = 1e-9; // m^2 / s
+const POSITION_PER_METRE: f64 = 1e-5; // m^2 / m
+const HEADING_AT_REST: f64 = 1e-9; // rad^2 / s
+const HEADING_PER_MOTION: f64 = 1e-6; // rad^2 / m or rad^2 / rad
+const D_AT_REST: f64 = 1e-7; // (m/s)^2 / s, (rad/s)^2 / s
+const D_PER_MOTION: f64 = 2e-5; // (m/s)^2 / m or / rad, and (rad/s)^2 likewise
+
+/// The process noise densities (x, y, theta, d1, d2) at body velocities (v, omega):
+/// those of the plant, the commands plus the disturbances.
+fn process_noise(v: f64, omega: f64) -> [f64; N] {
+    let (travel, turn) = (v.abs(), omega.abs());
+    let position = POSITION_AT_REST + POSITION_PER_METRE * travel;
+    let heading = HEADING_AT_REST + HEADING_PER_MOTION * (travel + turn);
+    let d = D_AT_REST + D_PER_MOTION * (travel + turn);
+    [position, position, heading, d, d]
+}
 
 /// The disturbances' prior standard deviation (m/s, rad/s): the paper's are 0.1 and
 /// its real robot's 0.2.
@@ -98,8 +116,9 @@ impl Belief {
     /// its Jacobian plus the process noise.
     pub fn propagate(&mut self, w: Command, h: f64) {
         let [_, _, theta, d1, d2] = self.state.mean;
-        let f = jacobian(theta, w.v + d1, w.omega + d2, h);
-        let noise = diagonal(PROCESS_NOISE.map(|q| q * h));
+        let (v, omega) = (w.v + d1, w.omega + d2);
+        let f = jacobian(theta, v, omega, h);
+        let noise = diagonal(process_noise(v, omega).map(|q| q * h));
         self.covariance = conditioned(sum(&congruence(&f, &self.covariance), &noise));
         self.state.propagate(w, h);
     }

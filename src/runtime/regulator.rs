@@ -6,7 +6,7 @@
 use crate::control::controller::{Controller, ControllerKind, GainSet, Gains};
 use crate::control::estimator::EstimatorSpec;
 use crate::control::sample::Sample;
-use crate::numerics::geometry::{frame, Direction, Pose, Vec2};
+use crate::numerics::geometry::{frame, wrap, Direction, Pose, Vec2};
 use crate::planning::candidate::Assessed;
 use crate::planning::error::Error;
 use crate::planning::options::{DirectionMode, Follower, Options, PlannerKind, Request, Target};
@@ -142,6 +142,45 @@ pub struct Tracking {
     pub sample: Sample,
     /// |z - z_d| exceeded MAX_CORRECTION.
     pub clipped: bool,
+    /// The errors the terminal law corrects, when it is due (`Settling`).
+    pub terminal: Option<Settling>,
+}
+
+/// After the arrival time, with a sensor whose position is noisy, PIC and STC stop
+/// tracking z and settle the pose directly: at rest, the lateral error of z, n.(z - z_d), is the
+/// axle's lateral offset plus l sin(theta - theta_goal), so driving it to 0 turns the
+/// robot by every lateral error of the position estimate over l (a GPS's few mm are
+/// degrees), while the heading estimate is the better measure of the heading (a
+/// compass's 1 deg). The terminal law holds the commands that cancel the disturbances
+/// (`Settling::hold`; the integral states hold) and corrects
+/// the regulated point's error along u(theta) with v and the heading error with omega,
+/// both at rate TERMINAL_RATE; the lateral offset left is the estimate's, within the
+/// sensor's position accuracy. Only within TERMINAL_REACH position standard deviations
+/// of the goal, the offsets the sensor cannot resolve in a few samples: a robot farther
+/// off (pushed away at the end) is tracked back first.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Settling {
+    /// u(theta).(regulated point - goal) (m).
+    pub along: f64,
+    /// theta - theta_goal, wrapped (rad).
+    pub heading: f64,
+    /// The commands that cancel the disturbances: -(d1, d2) as estimated, or the
+    /// tracker's own estimate (its commands at e = 0, z_d' = 0).
+    pub hold: Command,
+}
+
+/// The terminal law's rate (1/s): the errors at the arrival fall to e^-4 in the 2 s
+/// after it.
+pub const TERMINAL_RATE: f64 = 2.0;
+/// The terminal law acts within this many sigma_xy of the goal (the regulated point's
+/// distance, as estimated).
+pub const TERMINAL_REACH: f64 = 5.0;
+
+/// Where the terminal law applies: its goal, and the distance from it (m).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct Terminal {
+    goal: Pose,
+    reach: f64,
 }
 
 /// What the controller steers by. (One per regulator, read every step: boxing the
@@ -170,6 +209,9 @@ pub struct Regulator {
     previous: Option<(Command, f64)>,
     /// When the last plan was made or a replan attempted (s).
     planned_at: f64,
+    /// Where the terminal law settles, when it applies (PIC or STC, a sensor whose
+    /// position is noisy).
+    terminal: Option<Terminal>,
 }
 
 impl Regulator {
@@ -205,6 +247,11 @@ impl Regulator {
             wheels: config.wheels,
             previous: None,
             planned_at: plan.map_or(0.0, |p| p.reference.t0),
+            terminal: {
+                let reach = TERMINAL_REACH * config.estimator.sigma_xy;
+                let applies = config.controller.steers_virtual_point() && reach > 0.0;
+                applies.then_some(Terminal { goal: config.goal, reach })
+            },
         }
     }
 
@@ -272,6 +319,14 @@ impl Regulator {
     /// stabiliser of the axle centre and the goal (whose distance, part of its law, is
     /// never clipped).
     pub fn track(&self, t: f64, pose: &Pose) -> Tracking {
+        self.track_estimated(t, pose, None)
+    }
+
+    /// As `track`, from a pose estimate with its estimated disturbances (d1 m/s, d2
+    /// rad/s), which the terminal law cancels (`Settling`); without them it holds the
+    /// tracker's own estimate, which for STC (q, integrating sign(e) at k2) is coarser
+    /// than a filter's.
+    pub fn track_estimated(&self, t: f64, pose: &Pose, disturbance: Option<(f64, f64)>) -> Tracking {
         let axes = frame(pose.theta);
         let (z, z_d, z_d_dot, (heading, turn_rate)) = match &self.guide {
             Guide::Path { reference, .. } => {
@@ -291,7 +346,25 @@ impl Regulator {
         let clipped = far && distance > MAX_CORRECTION;
         let e = if clipped { e * (MAX_CORRECTION / distance) } else { e };
         let sample = Sample { theta: pose.theta, e, z_d_dot, heading, turn_rate, axes };
-        Tracking { z, z_d, sample, clipped }
+        let terminal = self.settling(t, pose, &sample, disturbance);
+        Tracking { z, z_d, sample, clipped, terminal }
+    }
+
+    /// The terminal law's errors at `t` from `pose`, when it is due (`Settling`).
+    fn settling(&self, t: f64, pose: &Pose, sample: &Sample, disturbance: Option<(f64, f64)>) -> Option<Settling> {
+        let Terminal { goal, reach } = self.terminal?;
+        let Guide::Path { reference, .. } = &self.guide else { return None };
+        let offset = self.regulated_point(pose) - goal.position();
+        // a pose that is not finite is not near
+        let near = offset.norm() < reach;
+        if t < reference.t0 + reference.tau || !near {
+            return None;
+        }
+        let hold = match disturbance {
+            Some((d1, d2)) => Command { v: -d1, omega: -d2 },
+            None => self.controller.output(&self.point, &Sample { e: Vec2::ZERO, z_d_dot: Vec2::ZERO, ..*sample }),
+        };
+        Some(Settling { along: sample.axes.0.dot(offset), heading: wrap(pose.theta - goal.theta), hold })
     }
 
     /// Commands for the tracking state, within the limits; does not change the
@@ -302,7 +375,12 @@ impl Regulator {
     }
 
     fn limited(&self, tracking: &Tracking) -> Limited {
-        let w = self.controller.output(&self.point, &tracking.sample);
+        let w = match tracking.terminal {
+            None => self.controller.output(&self.point, &tracking.sample),
+            Some(Settling { along, heading, hold }) => {
+                Command { v: hold.v - TERMINAL_RATE * along, omega: hold.omega - TERMINAL_RATE * heading }
+            }
+        };
         match self.limits.any() {
             true => self.limits.apply(w, self.previous, &self.wheels),
             false => Limited { command: w, active: false },
@@ -320,7 +398,7 @@ impl Regulator {
             let w = self.limited(tracking);
             (limited, self.previous) = (w.active, Some((w.command, h)));
         }
-        if !tracking.clipped && !limited {
+        if !tracking.clipped && !limited && tracking.terminal.is_none() {
             self.controller.advance(&self.point, &tracking.sample, h);
         }
     }

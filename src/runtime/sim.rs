@@ -164,7 +164,7 @@ pub fn run(scenario: &Scenario) -> Result<Outcome, Error> {
         if let Some(attempt) = regulator.replan_if_due(&scenario.config, t, &estimate) {
             replans.push(Replan { t, cause: attempt.cause, path: attempt.plan.ok().map(|p| p.chosen) });
         }
-        let tracking = regulator.track(t, &estimate);
+        let tracking = regulator.track_estimated(t, &estimate, Some(estimator.disturbance()));
         let command = regulator.command(&tracking);
         let e = tracking.sample.e;
         let pose = motion.pose;
