@@ -24,22 +24,26 @@ const N: usize = 5;
 /// travelled or radian turned). The model is exact for the plant the regulator was
 /// designed for (constant disturbances, ideal actuators), so the noise stands for what it
 /// leaves out on a real robot and in the other plants, which comes with motion: wheel
-/// slip, actuator lags and saturation (position 3 mm and heading 1 mrad per metre or
-/// radian), disturbances that change with the motion (d 4.5 mm/s or mrad/s per metre or
-/// radian). At rest (the end of a run, where the commands only cancel d and so are not
-/// 0) little is left out, and the filter averages every sample there: a 1 cm GPS at
-/// 10 Hz settles to a few mm, where noise sized for motion (the first tuning's 1 cm in
-/// a second) kept it near the sensor's own 1 cm and the regulator chased it. The floors
-/// keep the covariance from collapsing over a long rest; pushes beyond them are the
-/// gate's (a run of refusals resets). Chosen on the vehicle table's scenarios with a
-/// GPS + compass and a motion-capture sensor, checked beyond the model in
-/// tests/estimator.rs (lags, oscillating d), where the estimate stays as good.
+/// slip, actuator lags and saturation (position 3 mm and heading 1 mrad per square root
+/// of a metre or radian), disturbances that change with the motion (d 1.4 mm/s or
+/// mrad/s likewise). At rest (the end of a run, where the commands only cancel d and so
+/// are not 0) little is left out, and the filter averages the samples of the whole
+/// approach: a 1 cm, 1 deg GPS + compass at 10 Hz ends with the estimate a few mm and
+/// about 0.2 deg off, where noise sized for motion everywhere (the first tuning's 1 cm
+/// and 5 mrad in a second, d 0.02 in a second) kept it near the sensor's own 1 cm and
+/// the regulator chased it (ends 1 cm and 3 deg off). The floors keep the covariance
+/// from collapsing over a long rest. What this little noise does not expect (a push) is
+/// followed by the suspect rule (SUSPECT) and, beyond the gate, the reset. Chosen on
+/// the vehicle table's scenarios with a GPS + compass and a motion-capture sensor;
+/// beyond the model (tests/estimator.rs: lags, oscillating d) the estimate is a little
+/// worse than with the first tuning (lagged 8 vs 7 mm RMS, oscillating d's heading 12
+/// vs 7 mrad at 1 cm) and still well within the measurement's.
 const POSITION_AT_REST: f64 = 1e-9; // m^2 / s
 const POSITION_PER_METRE: f64 = 1e-5; // m^2 / m
 const HEADING_AT_REST: f64 = 1e-9; // rad^2 / s
 const HEADING_PER_MOTION: f64 = 1e-6; // rad^2 / m or rad^2 / rad
 const D_AT_REST: f64 = 1e-7; // (m/s)^2 / s, (rad/s)^2 / s
-const D_PER_MOTION: f64 = 2e-5; // (m/s)^2 / m or / rad, and (rad/s)^2 likewise
+const D_PER_MOTION: f64 = 2e-6; // (m/s)^2 / m or / rad, and (rad/s)^2 likewise
 
 /// The process noise densities (x, y, theta, d1, d2) at body velocities (v, omega):
 /// those of the plant, the commands plus the disturbances.
@@ -65,6 +69,14 @@ const VARIANCE_CAP: f64 = 1e12;
 /// The squared Mahalanobis distance beyond which a measurement is refused as an
 /// outlier: the chi-square quantile of 3 degrees of freedom at 1 - 1e-6.
 const GATE: f64 = 30.66;
+
+/// The squared Mahalanobis distance beyond which a measurement the gate admits is
+/// suspect (the chi-square quantile of 3 degrees of freedom at 0.99). The second suspect
+/// in a row (white noise: once in 10^4 pairs) is taken as a sign that the model is off:
+/// the pose's variances grow by the innovation's squares before the update, so that the
+/// filter follows what its little process noise at rest does not expect (a push, a
+/// slip), where it would creep towards it by a gain of its old variance.
+const SUSPECT: f64 = 11.34;
 
 /// The filter's mean at one instant: all the estimate now needs, carried without a
 /// covariance (no update is made now: samples are late, they update the anchor).
@@ -101,6 +113,8 @@ impl State {
 pub struct Belief {
     pub state: State,
     pub covariance: Matrix<N, N>,
+    /// The last measurement used was suspect (SUSPECT).
+    pub doubted: bool,
 }
 
 impl Belief {
@@ -109,7 +123,7 @@ impl Belief {
         let prior = D_PRIOR * D_PRIOR;
         let covariance = diagonal([r[0], r[1], r[2], prior, prior]);
         let state = State { time, mean: [pose.x, pose.y, pose.theta, 0.0, 0.0] };
-        Belief { state, covariance: conditioned(covariance) }
+        Belief { state, covariance: conditioned(covariance), doubted: false }
     }
 
     /// Over `h` seconds with command `w` held: the mean's arc, the covariance through
@@ -129,14 +143,30 @@ impl Belief {
     pub fn update(&mut self, z: Pose, r: [f64; 3]) -> bool {
         let m = self.state.mean;
         let innovation = [z.x - m[0], z.y - m[1], wrap(z.theta - m[2])];
-        let p = self.covariance;
-        let pose_block: Matrix<3, 3> = std::array::from_fn(|i| std::array::from_fn(|j| p[i][j]));
-        let Some(s_inverse) = inverse3(&sum(&pose_block, &diagonal(r))) else { return false };
         let column = innovation.map(|e| [e]);
-        let distance = product(&transpose(&column), &product(&s_inverse, &column))[0][0];
-        if !distance.is_finite() || distance > GATE {
+        let distance = |p: &Matrix<N, N>| {
+            let pose_block: Matrix<3, 3> = std::array::from_fn(|i| std::array::from_fn(|j| p[i][j]));
+            let s_inverse = inverse3(&sum(&pose_block, &diagonal(r)))?;
+            let d = product(&transpose(&column), &product(&s_inverse, &column))[0][0];
+            d.is_finite().then_some((d, s_inverse))
+        };
+        let Some((first, s_inverse)) = distance(&self.covariance) else { return false };
+        if first > GATE {
             return false;
         }
+        let suspect = first > SUSPECT;
+        let (p, s_inverse) = match suspect && self.doubted {
+            false => (self.covariance, s_inverse),
+            true => {
+                let mut p = self.covariance;
+                for (i, e) in innovation.iter().enumerate() {
+                    p[i][i] += e * e;
+                }
+                let p = conditioned(p);
+                let Some((_, s_inverse)) = distance(&p) else { return false };
+                (p, s_inverse)
+            }
+        };
         // K = P H^T S^-1, H = [I 0]; Joseph's form (I - K H) P (I - K H)^T + K R K^T
         // keeps P symmetric positive where the measurement is nearly exact
         let p_h: Matrix<N, 3> = std::array::from_fn(|i| std::array::from_fn(|j| p[i][j]));
@@ -155,6 +185,8 @@ impl Belief {
         }
         self.state.mean = mean;
         self.covariance = covariance;
+        // a suspect that grew the variances starts a new pair
+        self.doubted = suspect && !self.doubted;
         true
     }
 
@@ -264,5 +296,23 @@ mod tests {
         assert!(!b.update(Pose::new(1e6, 0.0, 0.0), [1e-4; 3]));
         assert!(!b.update(Pose::new(f64::NAN, 0.0, 0.0), [1e-4; 3]));
         assert_eq!(b, before);
+    }
+
+    #[test]
+    fn a_run_of_suspect_measurements_is_followed() {
+        // settled at rest on many samples: the variances are small
+        let r = [1e-4, 1e-4, 3e-4];
+        let mut b = Belief::new(0.0, Pose::default(), r);
+        for _ in 0..200 {
+            b.propagate(Command::default(), 0.1);
+            assert!(b.update(Pose::default(), r));
+        }
+        // moved 4.5 cm (about 4.5 sigma: admitted, suspect): the second one follows
+        let moved = Pose::new(0.045, 0.0, 0.0);
+        for _ in 0..2 {
+            b.propagate(Command::default(), 0.1);
+            assert!(b.update(moved, r));
+        }
+        assert!(b.state.mean[0] > 0.02, "{}", b.state.mean[0]);
     }
 }
