@@ -11,7 +11,9 @@
 //! anchor carried to the sample's instant and replays the steps from there to now.
 //!
 //! A sample the gate refuses (control::ekf) changes nothing; the third refused in a row
-//! is taken as it is (the robot or the sensor jumped). With the spec all 0 (an exact,
+//! is taken as it is (the robot or the sensor jumped). Two suspect samples in a row
+//! (admitted, but far for the filter's variances: a push) grow the pose's variances so
+//! that the filter follows (control::ekf::SUSPECT). With the spec all 0 (an exact,
 //! immediate measurement) the estimate is the measurement itself, to the bit, and
 //! nothing else is kept.
 //!
