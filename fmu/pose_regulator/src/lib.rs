@@ -203,7 +203,7 @@ impl PoseRegulator {
         estimate: Pose,
         disturbance: (f64, f64),
     ) -> Outputs {
-        let tracking = regulator.track(time, &estimate);
+        let tracking = regulator.track_estimated(time, &estimate, Some(disturbance));
         Outputs {
             command: regulator.command(&tracking),
             tracking: Some(tracking),
