@@ -4,6 +4,7 @@
 //! are declared with their meaning in the layers below; their codes are attached here.
 
 use crate::control::controller::ControllerKind;
+use crate::control::identification::Identification;
 use crate::numerics::geometry::Direction;
 use crate::planning::candidate::Assessed;
 use crate::planning::options::{DirectionMode, PlannerKind, Target};
@@ -71,6 +72,7 @@ enumeration!(Target { VirtualPoint = 0 "virtual point on the goal (paper)", Axle
 enumeration!(TimeLaw { Quintic = 0 "quintic", Linear = 1 "linear" });
 enumeration!(PlannerKind { Paper = 0 "the paper's Algorithm 1", HeadingExact = 1 "heading-exact (METHOD.md 11)" });
 enumeration!(Family { Qy = 1 "Q_y", Qx = 2 "Q_x", Cy = 3 "C_y", Cx = 4 "C_x" });
+enumeration!(Identification { Off = 0 "off", On = 1 "on (the turning point and the omega gain)" });
 enumeration!(Direction { Forward = 1 "forward", Backward = -1 "backward" });
 
 #[cfg(test)]
@@ -95,6 +97,7 @@ mod tests {
         round_trips::<PlannerKind>();
         round_trips::<Family>();
         round_trips::<Direction>();
+        round_trips::<Identification>();
         assert_eq!(&describe(ControllerKind::CHOICES)[..12], "1 PIC, 2 STC");
         assert_eq!(Direction::Backward.code(), -1);
     }

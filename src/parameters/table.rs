@@ -4,6 +4,7 @@
 //! declared nowhere else. Setting and checking values is `check`'s.
 
 use crate::control::controller::ControllerKind;
+use crate::control::identification::Identification;
 use crate::numerics::geometry::Pose;
 use crate::parameters::codes::{describe, Enumeration};
 use crate::parameters::rule::Rule;
@@ -192,6 +193,8 @@ parameters! {
             "Noise standard deviation of the x and y inputs, for the estimate, 0 = exact";
         PoseSigmaTheta "pose_sigma_theta": real("rad", ANGLE_NOISE, "deg") = estimator.sigma_theta,
             "Noise standard deviation of the theta input, for the estimate, 0 = exact";
+        Identify "identify": choice(Identification) = identify,
+            "Identify the point the vehicle turns about and its omega gain, and track with them once significant";
     }
     /// The measured pose PoseRegulator plans from and tracks with (its inputs).
     MEASURED_POSE: Pose {

@@ -5,6 +5,7 @@
 
 use crate::control::controller::{Controller, ControllerKind, GainSet, Gains};
 use crate::control::estimator::EstimatorSpec;
+use crate::control::identification::{Identification, Identifier, MIN_OFFSET};
 use crate::control::sample::Sample;
 use crate::numerics::geometry::{frame, Direction, Pose, Vec2};
 use crate::planning::candidate::Assessed;
@@ -38,6 +39,10 @@ pub struct Config {
     /// What the pose inputs are (noise, samples held, latency): the estimate the
     /// regulator tracks with (`control::estimator`); all 0, the inputs as they are.
     pub estimator: EstimatorSpec,
+    /// Whether the regulator identifies the vehicle's turning point and omega gain and
+    /// uses them once significant (`Regulator`'s doc); an ideal unicycle's run is the
+    /// same either way.
+    pub identify: Identification,
 }
 
 /// When the regulator replans from the measured pose (`Regulator::replan_if_due`);
@@ -73,6 +78,9 @@ pub enum Cause {
     Period,
     /// The tracking error exceeded `Replanning::error`.
     Error,
+    /// The identified turning point moved by more than MIN_OFFSET from the one the plan
+    /// was made for.
+    Identified,
 }
 
 /// A replan the regulator attempted: why, the tracking error |z - z_d| (m) it started
@@ -97,6 +105,7 @@ impl Default for Config {
             wheels: Wheels::PIONEER_3DX,
             replan: Replanning::default(),
             estimator: EstimatorSpec::default(),
+            identify: Identification::On,
         }
     }
 }
@@ -134,6 +143,8 @@ const NEAR_LIMIT: f64 = 0.98 * MAX_CORRECTION * MAX_CORRECTION;
 /// The tracking quantities at one instant.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Tracking {
+    /// The pose tracked with, as given (not moved to the turning point).
+    pub pose: Pose,
     /// The controlled point z (m).
     pub z: Vec2,
     /// The reference z_d (m).
@@ -156,6 +167,22 @@ enum Guide {
 }
 
 /// A regulator with its plan (if its controller follows one) and its controller state.
+///
+/// With `Config::identify` on it identifies the vehicle (`control::identification`)
+/// from the poses it tracks with and the commands it sends, and uses an estimate only
+/// once it is significant (`Identifier::offset`, `Identifier::gain`): then
+/// - the offset c: it replans (`Cause::Identified`, as `replan_if_due` replans) from the
+///   turning point, the pose moved c back along the heading, to the goal moved the same
+///   way, so the reported point still ends on the goal; from then on it tracks the
+///   turning point. The plan then is a unicycle's plan again, with the virtual point at
+///   l ahead of the point the vehicle really turns about. It replans again whenever the
+///   estimate moves by MIN_OFFSET from the c planned for (not in the final window, as
+///   any replan; not for the paper's planner's controlled-point paths nor for the
+///   stabiliser, which keep c = 0);
+/// - the gain g: every omega command is divided by g before the limits.
+///
+/// Below the thresholds nothing is used and no operation differs from a regulator
+/// without identification: an ideal unicycle's runs stay the same to the bit.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Regulator {
     guide: Guide,
@@ -170,6 +197,11 @@ pub struct Regulator {
     previous: Option<(Command, f64)>,
     /// When the last plan was made or a replan attempted (s).
     planned_at: f64,
+    /// The vehicle's identification; `None` with `Config::identify` off.
+    identifier: Option<Identifier>,
+    /// The turning-point offset c (m) the plan was made for: the pose and goal are moved
+    /// c back along their headings (0: the reported point).
+    offset: f64,
 }
 
 impl Regulator {
@@ -205,6 +237,8 @@ impl Regulator {
             wheels: config.wheels,
             previous: None,
             planned_at: plan.map_or(0.0, |p| p.reference.t0),
+            identifier: (config.identify == Identification::On).then(Identifier::default),
+            offset: 0.0,
         }
     }
 
@@ -228,7 +262,8 @@ impl Regulator {
     /// replan (no admissible candidate) keeps the current plan: the run goes on, the
     /// error is the caller's to log.
     pub fn replan_if_due(&mut self, config: &Config, t: f64, pose: &Pose) -> Option<Attempt> {
-        if config.replan.is_off() {
+        let identified = self.identifier.map(|i| i.offset()).filter(|c| (c - self.offset).abs() > MIN_OFFSET);
+        if config.replan.is_off() && identified.is_none() {
             return None;
         }
         let Guide::Path { reference, path } = &self.guide else { return None };
@@ -245,7 +280,9 @@ impl Regulator {
         let tracking = self.track(t, pose);
         let e = (tracking.z - tracking.z_d).norm();
         // the relative margin makes sampled times like 0.9999999 s count as 1 s
-        let cause = if period > 0.0 && since >= period * (1.0 - 1e-9) {
+        let cause = if identified.is_some() && since >= ERROR_SPACING {
+            Cause::Identified
+        } else if period > 0.0 && since >= period * (1.0 - 1e-9) {
             Cause::Period
         } else if error > 0.0 && e > error && since >= ERROR_SPACING {
             Cause::Error
@@ -257,12 +294,15 @@ impl Regulator {
             Direction::Forward => DirectionMode::Forward,
             Direction::Backward => DirectionMode::Backward,
         };
-        let mut request = config.request(*pose, t);
+        let offset = identified.filter(|_| cause == Cause::Identified).unwrap_or(self.offset);
+        let mut request = config.request(moved_back(pose, offset), t);
+        request.goal = moved_back(&config.goal, offset);
         request.tau = arrival - t;
         request.options.direction_mode = direction_mode;
         let plan = replan(&request, path, &reference.continuation(t));
         if let Ok(plan) = &plan {
             self.guide = Guide::Path { reference: plan.reference, path: plan.chosen };
+            self.offset = offset;
         }
         Some(Attempt { cause, error: e, plan })
     }
@@ -271,7 +311,8 @@ impl Regulator {
     /// z_d, for the tracker of the axle centre and the reference robot's, for the
     /// stabiliser of the axle centre and the goal (whose distance, part of its law, is
     /// never clipped).
-    pub fn track(&self, t: f64, pose: &Pose) -> Tracking {
+    pub fn track(&self, t: f64, given: &Pose) -> Tracking {
+        let pose = &moved_back(given, self.offset);
         let axes = frame(pose.theta);
         let (z, z_d, z_d_dot, (heading, turn_rate)) = match &self.guide {
             Guide::Path { reference, .. } => {
@@ -291,7 +332,7 @@ impl Regulator {
         let clipped = far && distance > MAX_CORRECTION;
         let e = if clipped { e * (MAX_CORRECTION / distance) } else { e };
         let sample = Sample { theta: pose.theta, e, z_d_dot, heading, turn_rate, axes };
-        Tracking { z, z_d, sample, clipped }
+        Tracking { pose: *given, z, z_d, sample, clipped }
     }
 
     /// Commands for the tracking state, within the limits; does not change the
@@ -302,7 +343,10 @@ impl Regulator {
     }
 
     fn limited(&self, tracking: &Tracking) -> Limited {
-        let w = self.controller.output(&self.point, &tracking.sample);
+        let mut w = self.controller.output(&self.point, &tracking.sample);
+        if let Some(g) = self.identifier.and_then(|i| i.gain()) {
+            w.omega /= g;
+        }
         match self.limits.any() {
             true => self.limits.apply(w, self.previous, &self.wheels),
             false => Limited { command: w, active: false },
@@ -315,10 +359,12 @@ impl Regulator {
     /// only wind them up, and holding them needs no gain of its own as back-calculation
     /// would). Records the command and h for the next rate limit.
     pub fn advance(&mut self, tracking: &Tracking, h: f64) {
-        let mut limited = false;
+        let (mut limited, sent) = (false, self.limited(tracking));
         if self.limits.any() {
-            let w = self.limited(tracking);
-            (limited, self.previous) = (w.active, Some((w.command, h)));
+            (limited, self.previous) = (sent.active, Some((sent.command, h)));
+        }
+        if let Some(identifier) = self.identifier.as_mut() {
+            identifier.observe(tracking.pose, sent.command.omega, h);
         }
         if !tracking.clipped && !limited {
             self.controller.advance(&self.point, &tracking.sample, h);
@@ -345,11 +391,29 @@ impl Regulator {
         &self.point
     }
 
+    /// The identification's fits as they stand (`Identifier::estimates`): the
+    /// turning-point offset c (m) and the omega gain g; (0, 1) with it off.
+    pub fn identified(&self) -> (f64, f64) {
+        self.identifier.map_or((0.0, 1.0), |i| i.estimates())
+    }
+
     /// The point that must end on the goal position: z, or the axle centre.
     pub fn regulated_point(&self, pose: &Pose) -> Vec2 {
         match self.target {
             Target::VirtualPoint => self.point.point(pose),
             Target::Axle => pose.position(),
+        }
+    }
+}
+
+/// `pose` moved `c` back along its heading: from the reported point to the point the
+/// vehicle turns about; `pose` itself, to the bit, for c = 0.
+fn moved_back(pose: &Pose, c: f64) -> Pose {
+    match c {
+        0.0 => *pose,
+        c => {
+            let u = frame(pose.theta).0;
+            Pose::new(pose.x - c * u.x, pose.y - c * u.y, pose.theta)
         }
     }
 }

@@ -7,7 +7,8 @@
 //! there is, and without one the outputs hold still until the first step, which is then
 //! the error. Afterwards every communication point gives commands from the current pose (direct
 //! feedthrough), replanning from it when `replan_period` or `replan_error` says so
-//! (`Regulator::replan_if_due`; off by default), and each step advances the tracker's integral state (METHOD.md sections
+//! (`Regulator::replan_if_due`; off by default) or when the vehicle's identified turning point
+//! moves (`identify`, on by default), and each step advances the tracker's integral state (METHOD.md sections
 //! 4 to 9; the baselines of section 13, `controller` 3 and 4, have none, and 4 plans
 //! nothing). Its parameters and inputs are the core's descriptors (`posereg::parameters`).
 
@@ -58,6 +59,8 @@ struct Outputs {
     /// the estimated disturbances (d1 m/s, d2 rad/s).
     estimate: Pose,
     disturbance: (f64, f64),
+    /// The identification's fits: turning-point offset (m) and omega gain.
+    identified: (f64, f64),
 }
 
 /// A plan, the pose it was made from and the outputs that describe it.
@@ -202,6 +205,7 @@ impl PoseRegulator {
             chosen,
             estimate,
             disturbance,
+            identified: regulator.identified(),
         }
     }
 
@@ -210,6 +214,7 @@ impl PoseRegulator {
         Outputs {
             theta_error: wrap(self.pose.theta - self.config.goal.theta),
             estimate: self.pose,
+            identified: (0.0, 1.0),
             ..Outputs::default()
         }
     }
@@ -307,6 +312,18 @@ impl Model for PoseRegulator {
             V::output("d2_est", "Estimated disturbance on omega (0 when pose_* are 0)")
                 .real_output("rad/s", |m: &Self| m.out.disturbance.1)
                 .feedthrough(),
+            V::output(
+                "turn_offset_est",
+                "Identified offset of the axle centre ahead of the point the vehicle turns about (tracked with once \
+                 above 1 cm; 0 when identify is 0)",
+            )
+            .real_output("m", |m: &Self| m.out.identified.0),
+            V::output(
+                "omega_gain_est",
+                "Identified gain from the omega command to the turn rate (omega divided by it once 15 % off 1; 1 \
+                 when identify is 0)",
+            )
+            .real_output("1", |m: &Self| m.out.identified.1),
         ]);
         table
     }

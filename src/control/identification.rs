@@ -1,0 +1,241 @@
+//! Online identification of how the vehicle departs from the unicycle the trackers
+//! assume, from the pose at successive communication points and the command held over
+//! each step: where it turns about (the offset c of the reported point ahead of its
+//! no-slip point) and how much of the commanded omega it turns by (the gain g). A skid
+//! steer (the Husky in Bullet: c = 0.175 m, g = 0.3) is a unicycle about a point behind
+//! the one it reports, turning by a fraction of the command; the regulator tracks that
+//! point and divides its omega by g (`runtime::regulator`).
+//!
+//! Both fits are least squares with exponential forgetting (memory MEMORY), i.e. RLS
+//! solved from its running sums, over blocks of BLOCK s (the steps' sums): a block
+//! averages the pose noise and the actuators' lag out, which per step would pass for a
+//! gain below 1 and a random offset.
+//! - c: over a step the heading goes theta_0 -> theta_1; a unicycle about the no-slip
+//!   point P moves P along the chord at the mid-step heading theta_m, and the reported
+//!   point p = P + c u(theta) then moves sideways (across u(theta_m)) by exactly
+//!   c (u(theta_1) - u(theta_0)) . n(theta_m) = 2 c sin((theta_1 - theta_0) / 2).
+//!   An ideal unicycle's chord is along theta_m: its lateral displacement is 0 up to
+//!   rounding, so c is 0 up to rounding.
+//! - g with an intercept: (theta_1 - theta_0) / h = g omega_sent + d, the intercept
+//!   taking the constant disturbance d2 (which PIC and STC reject themselves).
+//!
+//! An estimate is used only once it is significant (`Identifier::offset`,
+//! `Identifier::gain`): enough excitation (the heading swept MIN_SWEEP in all, the
+//! blocks' omega spread by MIN_SPREAD over the memory), a fit that explains the data
+//! (R^2 >= MIN_FIT) and a departure beyond the threshold (|c| > MIN_OFFSET,
+//! |g - 1| > MIN_GAIN_CHANGE). An ideal unicycle stays
+//! below both thresholds by orders of magnitude, so the regulator runs exactly as
+//! without identification: the same floating-point operations, bit for bit.
+
+use crate::numerics::geometry::{wrap, Pose};
+use crate::numerics::math::{exp, sin, sin_cos};
+use serde::{Deserialize, Serialize};
+
+/// Memory of the fits (s): the weight of a block decays as exp(-age / MEMORY).
+pub const MEMORY: f64 = 5.0;
+/// The duration of a block of steps (s), one data point of each fit.
+pub const BLOCK: f64 = 0.25;
+/// The least coefficient of determination of a fit used.
+pub const MIN_FIT: f64 = 0.5;
+/// The heading swept in all (rad) before the offset is used.
+pub const MIN_SWEEP: f64 = 0.2;
+/// The least offset used (m).
+pub const MIN_OFFSET: f64 = 0.01;
+/// The least standard deviation of the omega sent over the memory (rad/s) before the
+/// gain is used.
+pub const MIN_SPREAD: f64 = 0.05;
+/// The least |g - 1| used.
+pub const MIN_GAIN_CHANGE: f64 = 0.15;
+/// The range the gain used is kept in: a fit outside it is not a plausible vehicle.
+pub const GAIN_RANGE: (f64, f64) = (0.1, 1.5);
+
+/// Whether the regulator identifies the vehicle and uses what it finds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Identification {
+    Off,
+    #[default]
+    On,
+}
+
+/// Running sums of a weighted line fit y = a x + b (b fixed at 0 for `slope_through_0`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+struct Sums {
+    n: f64,
+    x: f64,
+    y: f64,
+    xx: f64,
+    xy: f64,
+    yy: f64,
+}
+
+impl Sums {
+    fn add(&mut self, forget: f64, x: f64, y: f64) {
+        let s = *self;
+        *self = Sums {
+            n: forget * s.n + 1.0,
+            x: forget * s.x + x,
+            y: forget * s.y + y,
+            xx: forget * s.xx + x * x,
+            xy: forget * s.xy + x * y,
+            yy: forget * s.yy + y * y,
+        };
+    }
+
+    /// n^2 times the weighted variance of x.
+    fn spread(&self) -> f64 {
+        self.n * self.xx - self.x * self.x
+    }
+
+    /// The slope of the fit with an intercept.
+    fn slope(&self) -> f64 {
+        (self.n * self.xy - self.x * self.y) / self.spread()
+    }
+
+    /// The coefficient of determination of the fit with an intercept.
+    fn fit(&self) -> f64 {
+        let cross = self.n * self.xy - self.x * self.y;
+        cross * cross / (self.spread() * (self.n * self.yy - self.y * self.y))
+    }
+
+    /// The slope of the fit through the origin.
+    fn slope_through_0(&self) -> f64 {
+        self.xy / self.xx
+    }
+
+    /// The coefficient of determination of the fit through the origin.
+    fn fit_through_0(&self) -> f64 {
+        self.xy * self.xy / (self.xx * self.yy)
+    }
+}
+
+/// The pose a step started from, and the omega held over it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct Start {
+    pose: Pose,
+    omega: f64,
+    h: f64,
+}
+
+/// The block of steps in progress: the sums of the steps' regressors and data.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+struct Block {
+    /// Sum of 2 sin(delta theta / 2) and of the lateral displacements (m).
+    chord_turn: f64,
+    lateral: f64,
+    /// Integral of the omega sent (rad) and the heading change (rad).
+    commanded: f64,
+    turned: f64,
+    duration: f64,
+}
+
+/// The two fits, the block and the step in progress.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Identifier {
+    start: Option<Start>,
+    block: Block,
+    lateral: Sums,
+    turn: Sums,
+    /// The heading swept in all (rad).
+    swept: f64,
+}
+
+impl Identifier {
+    /// Records that `omega` (rad/s) is held for `h` s from `pose`, completing the step
+    /// that ended at `pose`.
+    pub fn observe(&mut self, pose: Pose, omega: f64, h: f64) {
+        if let Some(s) = self.start.filter(|s| s.h > 0.0) {
+            let dtheta = wrap(pose.theta - s.pose.theta);
+            let mid = s.pose.theta + dtheta / 2.0;
+            let (dx, dy) = (pose.x - s.pose.x, pose.y - s.pose.y);
+            let (sin_mid, cos_mid) = sin_cos(mid);
+            let lateral = dy * cos_mid - dx * sin_mid;
+            let b = self.block;
+            self.block = Block {
+                chord_turn: b.chord_turn + 2.0 * sin(dtheta / 2.0),
+                lateral: b.lateral + lateral,
+                commanded: b.commanded + s.omega * s.h,
+                turned: b.turned + dtheta,
+                duration: b.duration + s.h,
+            };
+            self.swept += dtheta.abs();
+            // the relative margin makes sums like 0.2499999 s count as a block
+            if self.block.duration >= BLOCK * (1.0 - 1e-9) {
+                let (b, forget) = (self.block, exp(-self.block.duration / MEMORY));
+                self.lateral.add(forget, b.chord_turn, b.lateral);
+                self.turn.add(forget, b.commanded / b.duration, b.turned / b.duration);
+                self.block = Block::default();
+            }
+        }
+        self.start = Some(Start { pose, omega, h });
+    }
+
+    /// The offset c (m) of the reported point ahead of the no-slip point, once
+    /// significant; else 0.
+    pub fn offset(&self) -> f64 {
+        let c = self.lateral.slope_through_0();
+        match self.swept >= MIN_SWEEP && c.abs() > MIN_OFFSET && self.lateral.fit_through_0() >= MIN_FIT {
+            true => c,
+            false => 0.0,
+        }
+    }
+
+    /// The omega gain g within GAIN_RANGE, once significant; else `None` (taken as 1).
+    pub fn gain(&self) -> Option<f64> {
+        let n = self.turn.n;
+        let excited = n > 0.0 && self.turn.spread() > (MIN_SPREAD * n).powi(2);
+        let g = self.turn.slope();
+        (excited && (g - 1.0).abs() > MIN_GAIN_CHANGE && self.turn.fit() >= MIN_FIT)
+            .then(|| g.clamp(GAIN_RANGE.0, GAIN_RANGE.1))
+    }
+
+    /// The fits as they stand, significant or not: (c m, g); (0, 1) before any data.
+    pub fn estimates(&self) -> (f64, f64) {
+        let c = if self.lateral.xx > 0.0 { self.lateral.slope_through_0() } else { 0.0 };
+        let g = if self.turn.spread() > 0.0 { self.turn.slope() } else { 1.0 };
+        (c, g)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::numerics::geometry::frame;
+
+    /// A unicycle about the point c behind the reported one, turning by g omega + d.
+    fn drive(c: f64, g: f64, d: f64, h: f64, steps: usize) -> Identifier {
+        let mut id = Identifier::default();
+        let (mut x, mut y, mut theta) = (0.5, -0.2, 0.3);
+        for k in 0..=steps {
+            let (v, omega) = (0.3, 0.8 * (k as f64 * h * 0.7).sin());
+            let u = frame(theta).0;
+            id.observe(Pose::new(x + c * u.x, y + c * u.y, theta), omega, h);
+            let w = g * omega + d;
+            let mid = theta + w * h / 2.0;
+            let chord = if w == 0.0 { v * h } else { 2.0 * v / w * (w * h / 2.0).sin() };
+            (x, y, theta) = (x + chord * mid.cos(), y + chord * mid.sin(), theta + w * h);
+        }
+        id
+    }
+
+    #[test]
+    fn finds_offset_and_gain_of_a_skid_steer() {
+        let id = drive(0.175, 0.3, -0.05, 0.01, 3000);
+        let (c, g) = id.estimates();
+        assert!((c - 0.175).abs() < 1e-9 && (g - 0.3).abs() < 1e-6, "c = {c}, g = {g}");
+        assert_eq!((id.offset(), id.gain().map(|g| (g - 0.3).abs() < 1e-6)), (c, Some(true)));
+    }
+
+    #[test]
+    fn an_ideal_unicycle_stays_below_the_thresholds() {
+        let id = drive(0.0, 1.0, -0.1, 0.01, 3000);
+        let (c, g) = id.estimates();
+        assert!(c.abs() < 1e-12 && (g - 1.0).abs() < 1e-9, "c = {c}, g = {g}");
+        assert_eq!((id.offset(), id.gain()), (0.0, None));
+    }
+
+    #[test]
+    fn nothing_is_used_before_the_robot_turns() {
+        let id = drive(0.175, 0.3, 0.0, 0.01, 5);
+        assert_eq!((id.offset(), id.gain()), (0.0, None));
+    }
+}
