@@ -2,7 +2,7 @@
 //! assume, from the pose at successive communication points and the command held over
 //! each step: where it turns about (the offset c of the reported point ahead of its
 //! no-slip point) and how much of the commanded omega it turns by (the gain g). A skid
-//! steer (the Husky in Bullet: c = 0.175 m, g = 0.3) is a unicycle about a point behind
+//! steer (the Husky in Bullet: c = 0.175 m and g = 0.3 fitted offline over whole runs) is a unicycle about a point behind
 //! the one it reports, turning by a fraction of the command; the regulator tracks that
 //! point and divides its omega by g (`runtime::regulator`).
 //!
@@ -23,16 +23,18 @@
 //! `Identifier::gain`): enough excitation (the heading swept MIN_SWEEP in all, the
 //! blocks' omega spread by MIN_SPREAD over the memory), a fit that explains the data
 //! (R^2 >= MIN_FIT) and a departure beyond the threshold (|c| > MIN_OFFSET,
-//! |g - 1| > MIN_GAIN_CHANGE). An ideal unicycle stays
-//! below both thresholds by orders of magnitude, so the regulator runs exactly as
-//! without identification: the same floating-point operations, bit for bit.
+//! |g - 1| > MIN_GAIN_CHANGE). An ideal unicycle stays below both thresholds by orders
+//! of magnitude, so the regulator runs exactly as without identification: the same
+//! floating-point operations, bit for bit.
 
 use crate::numerics::geometry::{wrap, Pose};
 use crate::numerics::math::{exp, sin, sin_cos};
 use serde::{Deserialize, Serialize};
 
-/// Memory of the fits (s): the weight of a block decays as exp(-age / MEMORY).
-pub const MEMORY: f64 = 5.0;
+/// Memory of the fits (s): the weight of a block decays as exp(-age / MEMORY). On the
+/// Husky 20 s passed more of the vehicle table than 5 s (whose c wandered with the
+/// manoeuvre) and about as many as no forgetting.
+pub const MEMORY: f64 = 20.0;
 /// The duration of a block of steps (s), one data point of each fit.
 pub const BLOCK: f64 = 0.25;
 /// The least coefficient of determination of a fit used.
@@ -46,8 +48,12 @@ pub const MIN_OFFSET: f64 = 0.01;
 pub const MIN_SPREAD: f64 = 0.05;
 /// The least |g - 1| used.
 pub const MIN_GAIN_CHANGE: f64 = 0.15;
-/// The range the gain used is kept in: a fit outside it is not a plausible vehicle.
-pub const GAIN_RANGE: (f64, f64) = (0.1, 1.5);
+/// The range the gain used is kept in: at most 3 times the command, as the fit on a
+/// vehicle that barely turns on the spot (the Husky: 0.1 there, 0.3 on the move) would
+/// otherwise amplify omega tenfold (on the Husky's vehicle table a bound of 0.1 passed
+/// 18 of 24 runs, 1/3 passed 21 and 1/2 passed 17); a fit above 1.5 is no plausible
+/// vehicle.
+pub const GAIN_RANGE: (f64, f64) = (1.0 / 3.0, 1.5);
 
 /// Whether the regulator identifies the vehicle and uses what it finds.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -219,10 +225,11 @@ mod tests {
 
     #[test]
     fn finds_offset_and_gain_of_a_skid_steer() {
-        let id = drive(0.175, 0.3, -0.05, 0.01, 3000);
+        let id = drive(0.175, 0.5, -0.05, 0.01, 3000);
         let (c, g) = id.estimates();
-        assert!((c - 0.175).abs() < 1e-9 && (g - 0.3).abs() < 1e-6, "c = {c}, g = {g}");
-        assert_eq!((id.offset(), id.gain().map(|g| (g - 0.3).abs() < 1e-6)), (c, Some(true)));
+        assert!((c - 0.175).abs() < 1e-9 && (g - 0.5).abs() < 1e-6, "c = {c}, g = {g}");
+        assert_eq!((id.offset(), id.gain().map(|g| (g - 0.5).abs() < 1e-6)), (c, Some(true)));
+        assert_eq!(drive(0.175, 0.1, 0.0, 0.01, 3000).gain(), Some(GAIN_RANGE.0), "bounded");
     }
 
     #[test]
