@@ -76,7 +76,11 @@ fn limited(gains: Gains, limits: Limits) -> Scenario {
 /// Whether `b` keeps the limits after `a`, `h` seconds before (to rounding).
 fn within(limits: &Limits, a: Option<(Command, f64)>, b: Command) -> bool {
     let le = |x: f64, max: f64| max == 0.0 || x.abs() <= max * (1.0 + 1e-12);
-    let rates = a.is_none_or(|(a, h)| le(b.v - a.v, limits.a_max * h) && le(b.omega - a.omega, limits.alpha_max * h));
+    // a change is a difference of two commands: its rounding is theirs, not the limit's
+    let step = |from: f64, to: f64, max: f64| {
+        max == 0.0 || (to - from).abs() <= max * (1.0 + 1e-12) + 4.0 * f64::EPSILON * from.abs().max(to.abs())
+    };
+    let rates = a.is_none_or(|(a, h)| step(a.v, b.v, limits.a_max * h) && step(a.omega, b.omega, limits.alpha_max * h));
     le(b.v, limits.v_max) && le(b.omega, limits.omega_max) && rates
 }
 

@@ -5,6 +5,7 @@
 
 use crate::control::controller::{Controller, ControllerKind, GainSet, Gains};
 use crate::control::estimator::EstimatorSpec;
+use crate::control::identification::{Identification, Identifier, MIN_OFFSET};
 use crate::control::sample::Sample;
 use crate::numerics::geometry::{frame, wrap, Direction, Pose, Vec2};
 use crate::planning::candidate::Assessed;
@@ -38,6 +39,10 @@ pub struct Config {
     /// What the pose inputs are (noise, samples held, latency): the estimate the
     /// regulator tracks with (`control::estimator`); all 0, the inputs as they are.
     pub estimator: EstimatorSpec,
+    /// Whether the regulator identifies the vehicle's turning point and omega gain and
+    /// uses them once significant (`Regulator`'s doc); an ideal unicycle's run is the
+    /// same either way.
+    pub identify: Identification,
 }
 
 /// When the regulator replans from the measured pose (`Regulator::replan_if_due`);
@@ -73,6 +78,9 @@ pub enum Cause {
     Period,
     /// The tracking error exceeded `Replanning::error`.
     Error,
+    /// The identified turning point moved by more than MIN_OFFSET from the one the plan
+    /// was made for.
+    Identified,
 }
 
 /// A replan the regulator attempted: why, the tracking error |z - z_d| (m) it started
@@ -84,6 +92,8 @@ pub struct Attempt {
     pub t: f64,
     pub cause: Cause,
     pub error: f64,
+    /// The turning-point offset c (m) the plan is for (`Identifier`).
+    pub offset: f64,
     pub plan: Result<Plan, Error>,
 }
 
@@ -99,6 +109,7 @@ impl Default for Config {
             wheels: Wheels::PIONEER_3DX,
             replan: Replanning::default(),
             estimator: EstimatorSpec::default(),
+            identify: Identification::On,
         }
     }
 }
@@ -136,6 +147,8 @@ const NEAR_LIMIT: f64 = 0.98 * MAX_CORRECTION * MAX_CORRECTION;
 /// The tracking quantities at one instant.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Tracking {
+    /// The pose tracked with, as given (not moved to the turning point).
+    pub pose: Pose,
     /// The controlled point z (m).
     pub z: Vec2,
     /// The reference z_d (m).
@@ -197,6 +210,22 @@ enum Guide {
 }
 
 /// A regulator with its plan (if its controller follows one) and its controller state.
+///
+/// With `Config::identify` on it identifies the vehicle (`control::identification`)
+/// from the poses it tracks with and the commands it sends, and uses an estimate only
+/// once it is significant (`Identifier::offset`, `Identifier::gain`): then
+/// - the offset c: it replans (`Cause::Identified`, as `replan_if_due` replans) from the
+///   turning point, the pose moved c back along the heading, to the goal moved the same
+///   way, so the reported point still ends on the goal; from then on it tracks the
+///   turning point. The plan then is a unicycle's plan again, with the virtual point at
+///   l ahead of the point the vehicle really turns about. It replans again whenever the
+///   estimate moves by MIN_OFFSET from the c planned for (not in the final window, as
+///   any replan; not for the paper's planner's controlled-point paths nor for the
+///   stabiliser, which keep c = 0);
+/// - the gain g: every omega command is divided by g before the limits.
+///
+/// Below the thresholds nothing is used and no operation differs from a regulator
+/// without identification: an ideal unicycle's runs stay the same to the bit.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Regulator {
     guide: Guide,
@@ -214,6 +243,11 @@ pub struct Regulator {
     /// Where the terminal law settles, when it applies (PIC or STC, a sensor whose
     /// position is noisy).
     terminal: Option<Terminal>,
+    /// The vehicle's identification; `None` with `Config::identify` off.
+    identifier: Option<Identifier>,
+    /// The turning-point offset c (m) the plan was made for: the pose and goal are moved
+    /// c back along their headings (0: the reported point).
+    offset: f64,
 }
 
 impl Regulator {
@@ -254,6 +288,8 @@ impl Regulator {
                 let applies = config.controller.steers_virtual_point() && reach > 0.0;
                 applies.then_some(Terminal { goal: config.goal, reach })
             },
+            identifier: (config.identify == Identification::On).then(Identifier::default),
+            offset: 0.0,
         }
     }
 
@@ -286,7 +322,8 @@ impl Regulator {
     /// communication point, whose inputs a master may still set again, and adopts it
     /// when it steps.
     pub fn replan_due(&self, config: &Config, t: f64, pose: &Pose) -> Option<Attempt> {
-        if config.replan.is_off() {
+        let identified = self.identifier.map(|i| i.offset()).filter(|c| (c - self.offset).abs() > MIN_OFFSET);
+        if config.replan.is_off() && identified.is_none() {
             return None;
         }
         let Guide::Path { reference, path } = &self.guide else { return None };
@@ -303,7 +340,9 @@ impl Regulator {
         let tracking = self.track(t, pose);
         let e = (tracking.z - tracking.z_d).norm();
         // the relative margin makes sampled times like 0.9999999 s count as 1 s
-        let cause = if period > 0.0 && since >= period * (1.0 - 1e-9) {
+        let cause = if identified.is_some() && since >= ERROR_SPACING {
+            Cause::Identified
+        } else if period > 0.0 && since >= period * (1.0 - 1e-9) {
             Cause::Period
         } else if error > 0.0 && e > error && since >= ERROR_SPACING {
             Cause::Error
@@ -314,11 +353,13 @@ impl Regulator {
             Direction::Forward => DirectionMode::Forward,
             Direction::Backward => DirectionMode::Backward,
         };
-        let mut request = config.request(*pose, t);
+        let offset = identified.filter(|_| cause == Cause::Identified).unwrap_or(self.offset);
+        let mut request = config.request(moved_back(pose, offset), t);
+        request.goal = moved_back(&config.goal, offset);
         request.tau = arrival - t;
         request.options.direction_mode = direction_mode;
         let plan = replan(&request, path, &reference.continuation(t));
-        Some(Attempt { t, cause, error: e, plan })
+        Some(Attempt { t, cause, error: e, offset, plan })
     }
 
     /// Takes the attempt's plan, if it made one; the next attempt counts from it either way.
@@ -326,6 +367,7 @@ impl Regulator {
         self.planned_at = attempt.t;
         if let Ok(plan) = &attempt.plan {
             self.guide = Guide::Path { reference: plan.reference, path: plan.chosen };
+            self.offset = attempt.offset;
         }
     }
 
@@ -341,7 +383,8 @@ impl Regulator {
     /// rad/s), which the terminal law cancels (`Settling`); without them it holds the
     /// tracker's own estimate, which for STC (q, integrating sign(e) at k2) is coarser
     /// than a filter's.
-    pub fn track_estimated(&self, t: f64, pose: &Pose, disturbance: Option<(f64, f64)>) -> Tracking {
+    pub fn track_estimated(&self, t: f64, given: &Pose, disturbance: Option<(f64, f64)>) -> Tracking {
+        let pose = &moved_back(given, self.offset);
         let axes = frame(pose.theta);
         let (z, z_d, z_d_dot, (heading, turn_rate)) = match &self.guide {
             Guide::Path { reference, .. } => {
@@ -362,7 +405,7 @@ impl Regulator {
         let e = if clipped { e * (MAX_CORRECTION / distance) } else { e };
         let sample = Sample { theta: pose.theta, e, z_d_dot, heading, turn_rate, axes };
         let terminal = self.settling(t, pose, &sample, disturbance);
-        Tracking { z, z_d, sample, clipped, terminal }
+        Tracking { pose: *given, z, z_d, sample, clipped, terminal }
     }
 
     /// The terminal law's errors at `t` from `pose`, when it is due (`Settling`).
@@ -390,12 +433,15 @@ impl Regulator {
     }
 
     fn limited(&self, tracking: &Tracking) -> Limited {
-        let w = match tracking.terminal {
+        let mut w = match tracking.terminal {
             None => self.controller.output(&self.point, &tracking.sample),
             Some(Settling { along, heading, hold }) => {
                 Command { v: hold.v - TERMINAL_RATE * along, omega: hold.omega - TERMINAL_RATE * heading }
             }
         };
+        if let Some(g) = self.identifier.and_then(|i| i.gain()) {
+            w.omega /= g;
+        }
         match self.limits.any() {
             true => self.limits.apply(w, self.previous, &self.wheels),
             false => Limited { command: w, active: false },
@@ -408,10 +454,12 @@ impl Regulator {
     /// only wind them up, and holding them needs no gain of its own as back-calculation
     /// would). Records the command and h for the next rate limit.
     pub fn advance(&mut self, tracking: &Tracking, h: f64) {
-        let mut limited = false;
+        let (mut limited, sent) = (false, self.limited(tracking));
         if self.limits.any() {
-            let w = self.limited(tracking);
-            (limited, self.previous) = (w.active, Some((w.command, h)));
+            (limited, self.previous) = (sent.active, Some((sent.command, h)));
+        }
+        if let Some(identifier) = self.identifier.as_mut() {
+            identifier.observe(tracking.pose, sent.command.omega, h);
         }
         if !tracking.clipped && !limited && tracking.terminal.is_none() {
             self.controller.advance(&self.point, &tracking.sample, h);
@@ -438,11 +486,29 @@ impl Regulator {
         &self.point
     }
 
+    /// The identification's fits as they stand (`Identifier::estimates`): the
+    /// turning-point offset c (m) and the omega gain g; (0, 1) with it off.
+    pub fn identified(&self) -> (f64, f64) {
+        self.identifier.map_or((0.0, 1.0), |i| i.estimates())
+    }
+
     /// The point that must end on the goal position: z, or the axle centre.
     pub fn regulated_point(&self, pose: &Pose) -> Vec2 {
         match self.target {
             Target::VirtualPoint => self.point.point(pose),
             Target::Axle => pose.position(),
+        }
+    }
+}
+
+/// `pose` moved `c` back along its heading: from the reported point to the point the
+/// vehicle turns about; `pose` itself, to the bit, for c = 0.
+fn moved_back(pose: &Pose, c: f64) -> Pose {
+    match c {
+        0.0 => *pose,
+        c => {
+            let u = frame(pose.theta).0;
+            Pose::new(pose.x - c * u.x, pose.y - c * u.y, pose.theta)
         }
     }
 }
