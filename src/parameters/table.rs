@@ -194,7 +194,8 @@ parameters! {
         PoseSigmaTheta "pose_sigma_theta": real("rad", ANGLE_NOISE, "deg") = estimator.sigma_theta,
             "Noise standard deviation of the theta input, for the estimate, 0 = exact";
         Identify "identify": choice(Identification) = identify,
-            "Identify the point the vehicle turns about and its omega gain, and track with them once significant";
+            "Identify the point the vehicle turns about and its omega gain, and track with them once significant \
+             (heading-exact planner)";
     }
     /// The measured pose PoseRegulator plans from and tracks with (its inputs).
     MEASURED_POSE: Pose {

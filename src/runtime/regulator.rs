@@ -109,7 +109,7 @@ impl Default for Config {
             wheels: Wheels::PIONEER_3DX,
             replan: Replanning::default(),
             estimator: EstimatorSpec::default(),
-            identify: Identification::On,
+            identify: Identification::Off,
         }
     }
 }
@@ -243,7 +243,11 @@ pub struct Regulator {
     /// Where the terminal law settles, when it applies (PIC or STC, a sensor whose
     /// position is noisy).
     terminal: Option<Terminal>,
-    /// The vehicle's identification; `None` with `Config::identify` off.
+    /// The vehicle's identification; `None` with `Config::identify` off, and with the
+    /// paper's planner: it reproduces the paper's method, and its controlled-point paths
+    /// are never replanned from a turning point. (Its time-varying-disturbance scenario
+    /// also showed the gain fit's closed-loop bias: the tracker's compensation of d2(t)
+    /// correlates the omega sent with the turn rate, and read as a gain.)
     identifier: Option<Identifier>,
     /// The turning-point offset c (m) the plan was made for: the pose and goal are moved
     /// c back along their headings (0: the reported point).
@@ -288,7 +292,8 @@ impl Regulator {
                 let applies = config.controller.steers_virtual_point() && reach > 0.0;
                 applies.then_some(Terminal { goal: config.goal, reach })
             },
-            identifier: (config.identify == Identification::On).then(Identifier::default),
+            identifier: (config.identify == Identification::On && config.planner.kind == PlannerKind::HeadingExact)
+                .then(Identifier::default),
             offset: 0.0,
         }
     }
