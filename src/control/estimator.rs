@@ -160,6 +160,7 @@ impl Estimator {
     /// The input `measured` at communication point `t`, the time the estimate is at
     /// (t0, then t + h after each `predict`). Uses it if it is a new sample; calling
     /// again at the same point replaces the observation.
+    #[inline]
     pub fn observe(&mut self, t: f64, measured: Pose) {
         match &mut self.mode {
             Mode::Exact(pose) => *pose = measured,
@@ -169,6 +170,7 @@ impl Estimator {
 
     /// The pose now: x, y (m) and the heading (rad), continuous from the first
     /// measurement's.
+    #[inline]
     pub fn estimate(&self) -> Pose {
         match &self.mode {
             Mode::Exact(pose) => *pose,
@@ -177,6 +179,7 @@ impl Estimator {
     }
 
     /// The estimated disturbances (d1 m/s, d2 rad/s); 0 for an exact spec.
+    #[inline]
     pub fn disturbance(&self) -> (f64, f64) {
         match &self.mode {
             Mode::Exact(_) => (0.0, 0.0),
@@ -187,6 +190,7 @@ impl Estimator {
     /// Carries the estimate over a step of `h` seconds with `command` held, committing
     /// the observation. A non-finite command counts as 0; a step that is not positive and
     /// finite is not taken.
+    #[inline]
     pub fn predict(&mut self, command: Command, h: f64) {
         if let Mode::Filter(filter) = &mut self.mode {
             filter.predict(command, h);

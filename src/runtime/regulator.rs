@@ -326,7 +326,16 @@ impl Regulator {
     /// The replan `replan_if_due` would make, without making it: an FMU decides at a
     /// communication point, whose inputs a master may still set again, and adopts it
     /// when it steps.
+    #[inline]
     pub fn replan_due(&self, config: &Config, t: f64, pose: &Pose) -> Option<Attempt> {
+        // the common case first, cheap enough to inline into every communication point
+        if config.replan.is_off() && self.identifier.is_none() {
+            return None;
+        }
+        self.replan_attempt(config, t, pose)
+    }
+
+    fn replan_attempt(&self, config: &Config, t: f64, pose: &Pose) -> Option<Attempt> {
         let identified = self.identifier.map(|i| i.offset()).filter(|c| (c - self.offset).abs() > MIN_OFFSET);
         if config.replan.is_off() && identified.is_none() {
             return None;
@@ -459,12 +468,16 @@ impl Regulator {
     /// only wind them up, and holding them needs no gain of its own as back-calculation
     /// would). Records the command and h for the next rate limit.
     pub fn advance(&mut self, tracking: &Tracking, h: f64) {
-        let (mut limited, sent) = (false, self.limited(tracking));
-        if self.limits.any() {
-            (limited, self.previous) = (sent.active, Some((sent.command, h)));
-        }
-        if let Some(identifier) = self.identifier.as_mut() {
-            identifier.observe(tracking.pose, sent.command.omega, h);
+        let mut limited = false;
+        // what was sent matters only to the limits and the identification
+        if self.limits.any() || self.identifier.is_some() {
+            let sent = self.limited(tracking);
+            if self.limits.any() {
+                (limited, self.previous) = (sent.active, Some((sent.command, h)));
+            }
+            if let Some(identifier) = self.identifier.as_mut() {
+                identifier.observe(tracking.pose, sent.command.omega, h);
+            }
         }
         if !tracking.clipped && !limited && tracking.terminal.is_none() {
             self.controller.advance(&self.point, &tracking.sample, h);

@@ -86,7 +86,7 @@ pub struct PoseRegulator {
     /// A replan decided at this communication point, which the step adopts (not part of
     /// the FMU state: a restored state recalculates it).
     #[serde(skip)]
-    pending: Option<(Attempt, Planned)>,
+    pending: Option<Box<(Attempt, Planned)>>,
     /// Steps taken (counted up to 2): the plan follows the pose inputs until the first
     /// step, and once more at the second communication point after a jump (`Late`).
     steps: u8,
@@ -168,13 +168,13 @@ impl PoseRegulator {
     /// The replan due at `time` from the estimated pose (`replan_period`,
     /// `replan_error`; `Regulator::replan_due`), with the plan it leaves: adopted by the
     /// step, as the inputs may still be set again at this communication point.
-    fn replan_due(&self, time: f64, estimate: Pose) -> Option<(Attempt, Planned)> {
+    fn replan_due(&self, time: f64, estimate: Pose) -> Option<Box<(Attempt, Planned)>> {
         let planned = self.planned.as_ref()?;
         let attempt = planned.regulator.replan_due(&self.config, time, &estimate)?;
         let mut regulator = planned.regulator.clone();
         regulator.adopt(&attempt);
         let next = Planned { chosen: Chosen::of(&regulator), regulator, from: planned.from };
-        Some((attempt, next))
+        Some(Box::new((attempt, next)))
     }
 
     /// Logs a replan the step adopts; one that found no path kept the plan (an event,
@@ -388,7 +388,7 @@ impl Model for PoseRegulator {
                 self.estimator.observe(time, self.pose);
                 let estimate = self.estimator.estimate();
                 self.pending = why.is_none().then(|| self.replan_due(time, estimate)).flatten();
-                match self.pending.as_ref().map(|(_, next)| next).or(self.planned.as_ref()) {
+                match self.pending.as_deref().map(|(_, next)| next).or(self.planned.as_ref()) {
                     Some(planned) => {
                         self.outputs(&planned.regulator, planned.chosen, time, estimate, self.estimator.disturbance())
                     }
@@ -419,7 +419,7 @@ impl Model for PoseRegulator {
             // the layer's calculate found no plan at this point: say why
             return Err(self.plan(self.start_time).err().map_or(Failure::fatal(Problem::NotPlanned), Failure::from));
         }
-        if let Some((attempt, next)) = self.pending.take() {
+        if let Some((attempt, next)) = self.pending.take().map(|p| *p) {
             Self::log_replan(&attempt, self.out.estimate, log);
             self.planned = Some(next);
         }
