@@ -5,12 +5,14 @@
 //! before each step, or feeds its connectors' initial zeros first, gets the same run as
 //! one that sets them during initialization); a pose that allows no plan keeps the plan
 //! there is, and without one the outputs hold still until the first step, which is then
-//! the error. Afterwards every communication point gives commands from the current pose (direct
-//! feedthrough), replanning from it when `replan_period` or `replan_error` says so
-//! (`Regulator::replan_due`, adopted by the step; off by default) or when the vehicle's identified
-//! turning point moves (`identify`, on by default), and each step advances the tracker's integral state (METHOD.md sections
-//! 4 to 9; the baselines of section 13, `controller` 3 and 4, have none, and 4 plans
-//! nothing). Its parameters and inputs are the core's descriptors (`posereg::parameters`).
+//! the error. Afterwards every communication point gives commands from the pose estimate
+//! (the inputs themselves unless `pose_*` say otherwise; direct feedthrough), within the
+//! limits, replanning from it when `replan_period` or `replan_error` says so or the
+//! identified turning point moves (`identify`; all off by default; `Regulator::replan_due`,
+//! adopted by the step), and each step advances the tracker's integral state and the
+//! estimate (METHOD.md sections 4 to 9, docs/real_vehicles.md; the baselines of section 13,
+//! `controller` 3 and 4, have none, and 4 plans nothing). Its parameters and inputs are the
+//! core's descriptors (`posereg::parameters`).
 
 use fmi2_export::{export_fmi2, Experiment, Failure, Log, Model, Outcome, Phase, Variable};
 use posereg::numerics::geometry::wrap;
