@@ -42,12 +42,14 @@ fn replanning(c: &mut Criterion) {
     c.bench_function("replan: warm, mid-run, 2 cm and 2 deg off the plan", |b| {
         b.iter(|| replan(black_box(&request), black_box(&first.chosen), &from).unwrap())
     });
-    // the worst: nothing admissible near the previous candidate, nor in the rest of its
-    // frame, every candidate's limits checked (v_max far too low: TauTooShort)
+    // the worst: nothing admissible near the previous candidate, nor among its frame's
+    // candidates near it (REPLAN_REACH), every one's limits checked (v_max far too low:
+    // TauTooShort), on the finest grid the rules admit (phi_step 2 deg)
     request.options.limits.v_max = 0.01;
+    request.options.phi_step = 2f64.to_radians();
     let attempt = replan(&request, &first.chosen, &from);
     assert!(matches!(attempt, Err(posereg::planning::error::Error::TauTooShort { .. })), "{attempt:?}");
-    c.bench_function("replan: nothing fits, the previous frame's 42 candidates' limits checked", |b| {
+    c.bench_function("replan: nothing fits, its frame's nearby candidates' limits checked, phi_step 2 deg", |b| {
         b.iter(|| replan(black_box(&request), black_box(&first.chosen), &from))
     });
 }

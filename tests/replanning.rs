@@ -166,14 +166,16 @@ fn a_failed_replan_keeps_the_plan_and_a_failed_warm_start_falls_back_to_its_fram
     (previous.spec.family, previous.spec.frame) = (posereg::Family::Cy, 0.0);
     let full = posereg::plan(s.start, &config, 0.0).unwrap();
     let fallback = replan(&config.request(s.start, 0.0), &previous, &first.reference.continuation(0.0)).unwrap();
-    // the previous frame's best, never the other frames'
-    let best = full
+    // a candidate of the previous frame near the previous phi, never the other frames'
+    let admissible_in_frame: Vec<f64> = full
         .candidates
         .iter()
         .filter_map(posereg::Candidate::assessed)
         .filter(|a| a.spec.frame == 0.0 && a.verdict == posereg::planning::candidate::Verdict::Admissible)
         .map(|a| a.cost)
-        .fold(f64::INFINITY, f64::min);
-    assert_eq!((fallback.chosen.spec.frame, fallback.chosen.cost), (0.0, best));
-    assert!(fallback.candidates.len() < full.candidates.len() / 4, "{}", fallback.candidates.len());
+        .collect();
+    assert_eq!(fallback.chosen.spec.frame, 0.0);
+    assert!(admissible_in_frame.contains(&fallback.chosen.cost), "{:?}", fallback.chosen.spec);
+    let bound = 4 + 2 + 2 * (2 * posereg::planning::planner::REPLAN_REACH + 2);
+    assert!(fallback.candidates.len() <= bound, "{} candidates", fallback.candidates.len());
 }

@@ -36,6 +36,9 @@ pub const NOMINAL_STEPS: usize = 200;
 /// by 90 deg more only swaps the families (Q_x with Q_y, C_x with C_y): the frames
 /// 90, ..., 165 deg of METHOD.md 11.1 would repeat these curves.
 const FRAMES: usize = 6;
+/// How many grid steps of phi either side of the previous one a replan's fallback
+/// assesses: at most 2 quadratics and 2 x (2 REPLAN_REACH + 2) cubics, whatever phi_step.
+pub const REPLAN_REACH: usize = 3;
 /// The frames' turn step (rad).
 const FRAME_STEP: f64 = PI / 12.0;
 /// l |kappa| above which a heading-exact candidate counts as a near-cusp (METHOD.md
@@ -200,7 +203,9 @@ impl Task {
     }
 
     /// Every candidate of one frame, for the passes of the planner.
-    fn frame(&self, frame: f64, candidates: &mut Vec<Candidate>, closest: &mut f64) {
+    /// With `near`, only the cubics whose phi is within REPLAN_REACH grid steps of it
+    /// (a replan's fallback: its cost bounded whatever the grid).
+    fn frame(&self, frame: f64, near: Option<f64>, candidates: &mut Vec<Candidate>, closest: &mut f64) {
         let options = self.request.options;
         let passes: &[Direction] = match (options.kind, options.direction_mode) {
             (PlannerKind::HeadingExact, _) | (_, DirectionMode::Forward) => &[Direction::Forward],
@@ -216,7 +221,9 @@ impl Task {
             let mut add = |family, phi| candidates.push(self.assess(Spec { family, phi, pass, frame }, rel));
             add(Family::Qy, None);
             add(Family::Qx, None);
-            let mut phis: Vec<f64> = phi_grid(options.phi_step).collect();
+            let reach = REPLAN_REACH as f64 * options.phi_step + 1e-9;
+            let close = |phi: f64| near.is_none_or(|c| (phi - c).rem_euclid(PI).min((c - phi).rem_euclid(PI)) <= reach);
+            let mut phis: Vec<f64> = phi_grid(options.phi_step).filter(|&phi| close(phi)).collect();
             self.add_along(frame, &mut phis);
             for phi in phis {
                 add(Family::Cy, Some(phi));
@@ -238,16 +245,19 @@ pub fn plan(request: &Request) -> Result<Plan, Error> {
 /// (`Reference::continuation`) in `Law::Continued`. Warm-started: the previous
 /// candidate's neighbourhood (`Task::neighbourhood`: its family, frame and pass, phi
 /// near the previous phi and along the heading) is assessed first and its best
-/// admissible candidate accepted; when none is admissible, the rest of the previous
-/// frame. Never all six frames: a replan corrects a drift from a plan that was
-/// admissible, and the full search with the limits checked costs a few ms, more than a
-/// step may take; when nothing near the current plan fits, the caller keeps it.
+/// admissible candidate accepted; when none is admissible, the previous frame's
+/// candidates near it (the quadratics, the cubics within REPLAN_REACH grid steps of the
+/// previous phi, or of the heading's for a quadratic). Never the whole search: a replan
+/// corrects a drift from a plan that was admissible, and the full search with the
+/// limits checked costs ms, more than a step may take; when nothing near the current
+/// plan fits, the caller keeps it.
 pub fn replan(request: &Request, previous: &Assessed, from: &Continuation) -> Result<Plan, Error> {
     let task = Task::new(request, Some(*from));
     let mut candidates = task.neighbourhood(&previous.spec);
     let mut closest = f64::INFINITY;
     if select(&candidates).is_none() {
-        task.frame(previous.spec.frame, &mut candidates, &mut closest);
+        let along = (request.start.theta - previous.spec.frame).rem_euclid(PI);
+        task.frame(previous.spec.frame, Some(previous.spec.phi.unwrap_or(along)), &mut candidates, &mut closest);
     }
     if candidates.is_empty() {
         return Err(Error::StartOnGoal { distance: closest });
@@ -278,14 +288,14 @@ impl Task {
             PlannerKind::HeadingExact => FRAMES,
         };
         for k in 0..first {
-            self.frame(turned(k), &mut candidates, &mut closest);
+            self.frame(turned(k), None, &mut candidates, &mut closest);
         }
         if candidates.is_empty() {
             return Err(Error::StartOnGoal { distance: closest });
         }
         if select(&candidates).is_none() {
             for k in first..FRAMES {
-                self.frame(turned(k), &mut candidates, &mut closest);
+                self.frame(turned(k), None, &mut candidates, &mut closest);
             }
         }
         let (selected, chosen) =
