@@ -56,9 +56,10 @@ pub const MIN_GAIN_CHANGE: f64 = 0.15;
 pub const GAIN_RANGE: (f64, f64) = (1.0 / 3.0, 1.5);
 
 /// Whether the regulator identifies the vehicle and uses what it finds. Off by default:
-/// dividing omega by a gain g < 1 raises the loop's gain by 1 / g, and under a master
-/// that couples with a step's delay (fmpy's simulate_ssp, Jacobi) the Husky's loop then
-/// oscillates away (goal 150 deg: 1.05 m off, where Gauss-Seidel ends 0.7 mm off).
+/// under a master that couples with a step's delay (fmpy's simulate_ssp, Jacobi) the
+/// Husky ends far off with it (goal 150 deg: 1.05 m, where our Gauss-Seidel master ends
+/// 0.7 mm off), for a reason not found yet (compensating only the feedforward's omega
+/// by 1 / g ends the same: not the loop's gain).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Identification {
     #[default]
