@@ -179,6 +179,12 @@ impl Identifier {
         self.start = Some(Start { pose, omega, h });
     }
 
+    /// Drops the step under way: a pose far off the plan (a glitch, a master's initial
+    /// zeros) paired with the next would read as metres of sideways slip.
+    pub fn interrupt(&mut self) {
+        self.start = None;
+    }
+
     /// The offset c (m) of the reported point ahead of the no-slip point, once
     /// significant; else 0.
     pub fn offset(&self) -> f64 {

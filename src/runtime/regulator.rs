@@ -475,8 +475,11 @@ impl Regulator {
             if self.limits.any() {
                 (limited, self.previous) = (sent.active, Some((sent.command, h)));
             }
-            if let Some(identifier) = self.identifier.as_mut() {
-                identifier.observe(tracking.pose, sent.command.omega, h);
+            // as the integral states, the fits hold while the pose is far off the plan
+            match (self.identifier.as_mut(), tracking.clipped) {
+                (Some(identifier), false) => identifier.observe(tracking.pose, sent.command.omega, h),
+                (Some(identifier), true) => identifier.interrupt(),
+                (None, _) => {}
             }
         }
         if !tracking.clipped && !limited && tracking.terminal.is_none() {
