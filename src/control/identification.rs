@@ -55,11 +55,10 @@ pub const MIN_GAIN_CHANGE: f64 = 0.15;
 /// vehicle.
 pub const GAIN_RANGE: (f64, f64) = (1.0 / 3.0, 1.5);
 
-/// Whether the regulator identifies the vehicle and uses what it finds. Off by default:
-/// under a master that couples with a step's delay (fmpy's simulate_ssp, Jacobi) the
-/// Husky ends far off with it (goal 150 deg: 1.05 m, where our Gauss-Seidel master ends
-/// 0.7 mm off), for a reason not found yet (compensating only the feedforward's omega
-/// by 1 / g ends the same: not the loop's gain).
+/// Whether the regulator identifies the vehicle and uses what it finds. Off by default
+/// for now: on, the Husky ends within 0.4 mm in fmpy's simulate_ssp as in our master,
+/// but with a noisy pose sensor and no `pose_*` told, the raw inputs' noise moves the
+/// runs (simulate_ssp and our master 1.4e-4 m apart with motion capture, were 1.9e-5 m).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Identification {
     #[default]
@@ -240,6 +239,19 @@ mod tests {
         assert!((c - 0.175).abs() < 1e-9 && (g - 0.5).abs() < 1e-6, "c = {c}, g = {g}");
         assert_eq!((id.offset(), id.gain().map(|g| (g - 0.5).abs() < 1e-6)), (c, Some(true)));
         assert_eq!(drive(0.175, 0.1, 0.0, 0.01, 3000).gain(), Some(GAIN_RANGE.0), "bounded");
+    }
+
+    #[test]
+    fn an_interrupted_step_is_not_fitted() {
+        // a master's initial zeros, then the robot 3.6 m away: one step of that would read
+        // as metres of sideways slip
+        let mut id = drive(0.0, 1.0, 0.0, 0.01, 10);
+        let before = id.estimates();
+        id.observe(Pose::new(0.0, 0.0, 0.0), 0.0, 0.01);
+        id.interrupt();
+        id.observe(Pose::new(3.0, 2.0, std::f64::consts::PI), 0.0, 0.01);
+        assert_eq!(id.estimates(), before);
+        assert_eq!(id.offset(), 0.0);
     }
 
     #[test]

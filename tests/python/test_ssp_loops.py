@@ -118,6 +118,22 @@ def test_ecos_with_the_sensor(name, tmp_path):
     assert position < bounds[0] and abs(heading) < bounds[1]
 
 
+def test_simulate_ssp_runs_the_husky_with_identification():
+    """simulate_ssp's zeros at the first step must not enter the identification's fits (they
+    read as 1.5 m of sideways slip, and the Husky ended 1.05 m off): with identify=1 it ends
+    on goal 150 deg as our master does."""
+    ssp = VEHICLES / "PoseRegulationHusky.ssp"
+    parameters = read_ssv(str(ssp), "resources/goal_150.ssv")
+    for p in parameters.parameters:
+        if p.name == "regulator.identify":
+            p.value = 1
+    r = simulate_ssp(str(ssp), stop_time=STOP, step_size=STEP, parameter_set=parameters)
+    x, y, theta = r["plant.x"][-1], r["plant.y"][-1], r["plant.theta"][-1]
+    heading = math.degrees(math.remainder(theta - math.radians(150), 2 * math.pi))
+    print(f"simulate_ssp Husky, identify=1: axle {math.hypot(x, y) * 1e3:.2f} mm, heading {heading:+.2f} deg")
+    assert math.hypot(x, y) < 2e-3 and abs(heading) < 1.0
+
+
 @pytest.mark.parametrize("vehicle", ["Pioneer3DX", "Husky"])
 def test_simulate_ssp_with_a_vehicle_ends_near_the_master(vehicle):
     ssp, name = VEHICLES / f"PoseRegulation{vehicle}.ssp", COMPARED[vehicle]
