@@ -262,10 +262,7 @@ pub fn replan(request: &Request, previous: &Assessed, from: &Continuation) -> Re
     if candidates.is_empty() {
         return Err(Error::StartOnGoal { distance: closest });
     }
-    let (selected, chosen) =
-        select(&candidates).ok_or_else(|| no_candidate(&candidates, request.options.length_factor, request.tau))?;
-    let reference = task.reference(chosen.curve, chosen.spec.pass);
-    Ok(Plan { candidates, selected, chosen, reference })
+    task.conclude(candidates)
 }
 
 impl Task {
@@ -276,7 +273,7 @@ impl Task {
     }
 
     fn plan(&self) -> Result<Plan, Error> {
-        let (request, options) = (&self.request, self.options());
+        let options = self.options();
         let mut candidates = Vec::with_capacity(match options.kind {
             PlannerKind::Paper => 80,
             PlannerKind::HeadingExact => FRAMES * 42,
@@ -298,8 +295,13 @@ impl Task {
                 self.frame(turned(k), None, &mut candidates, &mut closest);
             }
         }
-        let (selected, chosen) =
-            select(&candidates).ok_or_else(|| no_candidate(&candidates, options.length_factor, request.tau))?;
+        self.conclude(candidates)
+    }
+
+    /// The plan of the best admissible candidate, or the error that says why none is.
+    fn conclude(&self, candidates: Vec<Candidate>) -> Result<Plan, Error> {
+        let (selected, chosen) = select(&candidates)
+            .ok_or_else(|| no_candidate(&candidates, self.options().length_factor, self.request.tau))?;
         let reference = self.reference(chosen.curve, chosen.spec.pass);
         Ok(Plan { candidates, selected, chosen, reference })
     }

@@ -351,14 +351,22 @@ impl Regulator {
         }
         let Replanning { period, error } = config.replan;
         let since = t - self.planned_at;
+        let identified_due = identified.is_some() && since >= ERROR_SPACING;
+        // the relative margin makes sampled times like 0.9999999 s count as 1 s
+        let period_due = period > 0.0 && since >= period * (1.0 - 1e-9);
+        let error_may_be_due = error > 0.0 && since >= ERROR_SPACING;
+        // the tracking error only where a replan can be due: not at every point of a
+        // replan period
+        if !(identified_due || period_due || error_may_be_due) {
+            return None;
+        }
         let tracking = self.track(t, pose);
         let e = (tracking.z - tracking.z_d).norm();
-        // the relative margin makes sampled times like 0.9999999 s count as 1 s
-        let cause = if identified.is_some() && since >= ERROR_SPACING {
+        let cause = if identified_due {
             Cause::Identified
-        } else if period > 0.0 && since >= period * (1.0 - 1e-9) {
+        } else if period_due {
             Cause::Period
-        } else if error > 0.0 && e > error && since >= ERROR_SPACING {
+        } else if e > error {
             Cause::Error
         } else {
             return None;
