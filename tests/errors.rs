@@ -169,7 +169,7 @@ fn the_limits_choose_among_the_candidates_not_only_check_the_chosen_one() {
         let best = plan(start, &free, 0.0).unwrap();
         let vp = posereg::robot::virtual_point::VirtualPoint { l: free.l, direction: best.chosen.spec.pass };
         let omega_peak = best.reference.peaks(&vp, start.theta, 200, &free.wheels).omega;
-        let mut limited = free;
+        let mut limited = free.clone();
         limited.planner.limits.omega_max = omega_peak * 0.9;
         match plan(start, &limited, 0.0) {
             Ok(p) => {

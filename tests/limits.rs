@@ -153,7 +153,7 @@ fn the_planner_refuses_accelerations_over_the_limits_and_names_them() {
             let Error::Plan(PlanError::TauTooShort { minimum_tau, bound: named, .. }) = e else { panic!("{e}") };
             assert_eq!(named, bound, "{kind:?}");
             assert!(e.to_string().contains(bound.name()), "{e}");
-            let at = |k: f64| plan(start, &Config { tau: minimum_tau * k, ..config }, 0.0);
+            let at = |k: f64| plan(start, &Config { tau: minimum_tau * k, ..config.clone() }, 0.0);
             assert!(matches!(at(0.999), Err(Error::Plan(PlanError::TauTooShort { .. }))), "{kind:?} {bound:?}");
             // the rate peaks scale with 1 / tau^2: the plan fits at minimum_tau and keeps
             // within the planner's share of the limit

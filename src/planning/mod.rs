@@ -4,6 +4,7 @@
 //! the robot model.
 
 pub mod candidate;
+pub mod course;
 pub mod error;
 pub mod options;
 pub mod path;

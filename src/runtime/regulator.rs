@@ -9,6 +9,7 @@ use crate::control::identification::{Identification, Identifier, MIN_OFFSET};
 use crate::control::sample::Sample;
 use crate::numerics::geometry::{frame, wrap, Direction, Pose, Vec2};
 use crate::planning::candidate::Assessed;
+use crate::planning::course::Course;
 use crate::planning::error::Error;
 use crate::planning::options::{DirectionMode, Follower, Options, PlannerKind, Request, Target};
 use crate::planning::planner::{plan, replan, Plan};
@@ -21,7 +22,7 @@ use serde::{Deserialize, Serialize};
 
 /// Everything PoseRegulator is configured with; `Default` gives the paper's values and
 /// the goal (0, 0, 0).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Config {
     pub controller: ControllerKind,
     /// Every controller's gains; the chosen one uses its own.
@@ -43,6 +44,8 @@ pub struct Config {
     /// uses them once significant (`Regulator`'s doc); an ideal unicycle's run is the
     /// same either way.
     pub identify: Identification,
+    /// Waypoints and obstacles on the way (`planning::course`); none by default.
+    pub course: Course,
 }
 
 /// When the regulator replans from the measured pose (`Regulator::replan_if_due`);
@@ -110,6 +113,7 @@ impl Default for Config {
             replan: Replanning::default(),
             estimator: EstimatorSpec::default(),
             identify: Identification::Off,
+            course: Course::default(),
         }
     }
 }

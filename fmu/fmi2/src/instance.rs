@@ -518,7 +518,7 @@ impl<M: Model> Instance<M> {
     const MAGIC: &'static [u8; 8] = b"FMI2STAT";
     /// Raised whenever the snapshot or a model's state changes shape (2: the posereg models' states of issue 15;
     /// 3: the actuators of issue 16; 5: the regulator's identification).
-    const LAYOUT: u8 = 5;
+    const LAYOUT: u8 = 6;
 
     fn header(&self) -> Vec<u8> {
         let mut bytes = Self::MAGIC.to_vec();
