@@ -148,6 +148,7 @@ fn plan_json(plan: &Plan) -> Value {
                             format!("over {} (fits from tau = {minimum_tau:.3} s)", bound.name())
                         },
                         Verdict::Admissible => "admissible".to_string(),
+                        Verdict::Collides { obstacle } => format!("collides with obstacle {}", obstacle + 1),
                     };
                     (verdict, Some(a), Some(a.slope_error))
                 }

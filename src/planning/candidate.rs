@@ -8,7 +8,9 @@ use crate::robot::limits::Bound;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// What the planner made of a computable candidate.
+/// What the planner made of a computable candidate, in the order it decides: direction,
+/// length, cusp, obstacles, limits. (Variants are serialized by index in the FMU state:
+/// new ones go last.)
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Verdict {
     /// Algorithm 2 gives another direction than the pass's (or the forced one).
@@ -25,6 +27,11 @@ pub enum Verdict {
         bound: Bound,
     },
     Admissible,
+    /// Its path brings the robot's circle within the margin of obstacle `obstacle` (an
+    /// index into the obstacles planned among; `obstacles::Surroundings::collision`).
+    Collides {
+        obstacle: usize,
+    },
 }
 
 /// Which candidate: its family, the cubic's start angle in its frame, the motion

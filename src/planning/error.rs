@@ -1,6 +1,8 @@
 //! Why planning failed (METHOD.md section 10). Every message names the cause and what
 //! to change.
 
+use crate::planning::course::Obstacle;
+use crate::planning::obstacles::MARGIN;
 use crate::planning::options::PLAN_SHARE;
 use crate::robot::limits::Bound;
 use std::fmt;
@@ -21,6 +23,31 @@ pub enum Error {
     /// With the given limits no candidate can be followed in tau; `bound` is the limit
     /// that sets the best-fitting candidate's minimum_tau.
     TauTooShort { tau: f64, minimum_tau: f64, bound: Bound },
+    /// Every candidate that passes the other checks collides with an obstacle; `index`
+    /// (into the obstacles, from 0) is the one the otherwise best candidate meets.
+    Blocked { index: usize, obstacle: Obstacle },
+    /// The robot's circle at the start pose overlaps obstacle `index`.
+    OverStart { index: usize, obstacle: Obstacle },
+    /// The robot's circle at the goal pose overlaps obstacle `index`.
+    OverGoal { index: usize, obstacle: Obstacle },
+    /// Neither a direct path nor any via-pose tried is free; `index` blocks the best
+    /// direct candidate.
+    NoFreePath { index: usize, obstacle: Obstacle },
+    /// An obstacle whose centre or radius is not finite, or whose radius is not > 0.
+    InvalidObstacle { index: usize, obstacle: Obstacle },
+    /// A robot radius that is not finite or is negative (m).
+    InvalidRobotRadius { radius: f64 },
+}
+
+/// Obstacle `index` as the messages name it: counted from 1, as in the `obstacles` list,
+/// with its centre and radius (m).
+struct Named<'a>(usize, &'a Obstacle);
+
+impl fmt::Display for Named<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let Named(index, Obstacle { centre, radius }) = *self;
+        write!(f, "obstacle {} ({}, {}, {radius})", index + 1, centre.x, centre.y)
+    }
 }
 
 impl fmt::Display for Error {
@@ -46,6 +73,36 @@ impl fmt::Display for Error {
                 share = PLAN_SHARE * 100.0,
                 bound = bound.name()
             ),
+            Error::Blocked { index, ref obstacle } => write!(
+                f,
+                "{} blocks every candidate path: each one that fits otherwise brings the robot's circle \
+                 within {MARGIN} m of it",
+                Named(index, obstacle)
+            ),
+            Error::OverStart { index, ref obstacle } => write!(
+                f,
+                "{} is over the start: the robot's circle there overlaps it; move the obstacle or the start",
+                Named(index, obstacle)
+            ),
+            Error::OverGoal { index, ref obstacle } => write!(
+                f,
+                "{} is over the goal: the robot's circle there overlaps it; move the obstacle or the goal",
+                Named(index, obstacle)
+            ),
+            Error::NoFreePath { index, ref obstacle } => write!(
+                f,
+                "no free path: {} blocks every candidate and every via-pose tried (the robot's circle must keep \
+                 {MARGIN} m from each obstacle); move it, or the start or the goal",
+                Named(index, obstacle)
+            ),
+            Error::InvalidObstacle { index, ref obstacle } => write!(
+                f,
+                "{} is not a circle: its centre and radius must be finite and its radius > 0 m",
+                Named(index, obstacle)
+            ),
+            Error::InvalidRobotRadius { radius } => {
+                write!(f, "robot_radius = {radius} m is not a radius: it must be finite and >= 0")
+            }
         }
     }
 }

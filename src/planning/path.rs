@@ -225,6 +225,18 @@ impl Curve {
         Bends { peak_curvature: peak(curvature, 32), late_turn }
     }
 
+    /// max |P'(sigma)| over [0, 1], exactly: the slope D'(F) is a quadratic in F, so its
+    /// largest |D'| over F in [0, F0] is at an end or at its vertex. Bounds how far the
+    /// curve can move per unit sigma (the obstacle check's steps).
+    pub fn peak_speed(&self) -> f64 {
+        let [c1, c2, c3] = self.c;
+        let slope = |f: f64| (c1 + f * (2.0 * c2 + 3.0 * f * c3)).abs();
+        let vertex = -c2 / (3.0 * c3); // not finite for a parabola: skipped
+        let inside = vertex.is_finite() && vertex * self.f0 > 0.0 && vertex.abs() < self.f0.abs();
+        let steepest = slope(0.0).max(slope(self.f0)).max(if inside { slope(vertex) } else { 0.0 });
+        self.f0.abs() * (1.0 + steepest * steepest).sqrt()
+    }
+
     /// Angle of the tangent line at the start (world axes), in [0, pi).
     pub fn start_angle(&self) -> f64 {
         let d = self.derivative(0.0);

@@ -6,6 +6,7 @@
 use crate::numerics::geometry::{line_angle, u, wrap, Direction, Vec2};
 use crate::planning::candidate::{heading_exact_cost, Assessed, Candidate, Spec, Verdict};
 use crate::planning::error::Error;
+use crate::planning::obstacles::Surroundings;
 use crate::planning::options::{point_goal, DirectionMode, Follower, Options, PlannerKind, Request, PLAN_SHARE};
 use crate::planning::path::{Curve, Family};
 use crate::planning::reference::{Continuation, Law, Reference, Shape};
@@ -62,15 +63,17 @@ fn direction_at_goal(curve: &Curve, theta_f: f64) -> Direction {
 }
 
 /// What one planning run needs of its inputs.
-struct Task {
+struct Task<'a> {
     request: Request,
     limited: bool,
     /// The motion a replan's reference continues (`Law::Continued`); `None` for a plan
     /// from rest with the chosen time law.
     from: Option<Continuation>,
+    /// The obstacles the paths must keep clear of (`Surroundings::NONE`: none).
+    among: Surroundings<'a>,
 }
 
-impl Task {
+impl Task<'_> {
     fn options(&self) -> &Options {
         &self.request.options
     }
@@ -82,13 +85,33 @@ impl Task {
         self.request.follower == Follower::VirtualPoint
     }
 
-    fn reference(&self, curve: Curve, pass: Direction) -> Reference {
+    /// The origin of the curves of pass `pass` (the shaped point's goal) and what they shape.
+    fn shaped(&self, pass: Direction) -> (Vec2, Shape) {
         let (goal, l, options) = (&self.request.goal, self.request.l, self.options());
-        let (goal, shape) = match (options.kind, self.shapes_virtual_point()) {
+        match (options.kind, self.shapes_virtual_point()) {
             (_, false) => (goal.position(), Shape::ReferenceRobot),
             (PlannerKind::Paper, true) => (point_goal(goal, l, pass, options.target), Shape::ControlledPoint),
             (PlannerKind::HeadingExact, true) => (goal.position(), Shape::Axle { l }),
+        }
+    }
+
+    /// The obstacle the candidate's path collides with (`Surroundings::collision`): the
+    /// axle centre's path itself, or within l of the controlled point's.
+    fn collision(&self, curve: &Curve, pass: Direction) -> Option<usize> {
+        if self.among.obstacles.is_empty() {
+            return None;
+        }
+        let (origin, shape) = self.shaped(pass);
+        let inflation = match shape {
+            Shape::ControlledPoint => self.request.l,
+            Shape::Axle { .. } | Shape::ReferenceRobot => 0.0,
         };
+        self.among.collision(curve, origin, inflation)
+    }
+
+    fn reference(&self, curve: Curve, pass: Direction) -> Reference {
+        let (goal, shape) = self.shaped(pass);
+        let options = self.options();
         let (t0, tau) = (self.request.t0, self.request.tau);
         let law = match &self.from {
             None => Law::Fresh(options.time_law),
@@ -130,6 +153,8 @@ impl Task {
             Verdict::TooLong
         } else if bent > NEAR_CUSP {
             Verdict::NearCusp
+        } else if let Some(obstacle) = self.collision(&curve, spec.pass) {
+            Verdict::Collides { obstacle }
         } else {
             self.limits(curve, spec.pass)
         };
@@ -237,7 +262,15 @@ impl Task {
 /// only when nothing there is admissible; the heading-exact planner always uses all six.
 /// The request's values are taken as they are: `parameters::plan` checks them first.
 pub fn plan(request: &Request) -> Result<Plan, Error> {
-    Task::new(request, None).plan()
+    Task::new(request, None, Surroundings::NONE).plan()
+}
+
+/// As `plan`, dropping the candidates whose path collides with an obstacle of `among`
+/// (`Verdict::Collides`): the direct search, with no via-pose (`detour::plan_among`
+/// adds those). When nothing is admissible because candidates collide, the error is
+/// `Error::Blocked`, naming the obstacle of the candidate that would otherwise be best.
+pub fn plan_clear_of(request: &Request, among: &Surroundings) -> Result<Plan, Error> {
+    Task::new(request, None, *among).plan()
 }
 
 /// Replans mid-run: from the request's start (the measured pose) at its t0 (now), with
@@ -252,7 +285,17 @@ pub fn plan(request: &Request) -> Result<Plan, Error> {
 /// limits checked costs ms, more than a step may take; when nothing near the current
 /// plan fits, the caller keeps it.
 pub fn replan(request: &Request, previous: &Assessed, from: &Continuation) -> Result<Plan, Error> {
-    let task = Task::new(request, Some(*from));
+    replan_clear_of(request, previous, from, &Surroundings::NONE)
+}
+
+/// As `replan`, dropping the candidates that collide with an obstacle of `among`.
+pub fn replan_clear_of(
+    request: &Request,
+    previous: &Assessed,
+    from: &Continuation,
+    among: &Surroundings,
+) -> Result<Plan, Error> {
+    let task = Task::new(request, Some(*from), *among);
     let mut candidates = task.neighbourhood(&previous.spec);
     let mut closest = f64::INFINITY;
     if select(&candidates).is_none() {
@@ -265,11 +308,11 @@ pub fn replan(request: &Request, previous: &Assessed, from: &Continuation) -> Re
     task.conclude(candidates)
 }
 
-impl Task {
-    fn new(request: &Request, from: Option<Continuation>) -> Task {
+impl<'a> Task<'a> {
+    fn new(request: &Request, from: Option<Continuation>, among: Surroundings<'a>) -> Task<'a> {
         let options = &request.options;
         let limited = options.limits.any();
-        Task { request: *request, limited, from }
+        Task { request: *request, limited, from, among }
     }
 
     fn plan(&self) -> Result<Plan, Error> {
@@ -300,8 +343,7 @@ impl Task {
 
     /// The plan of the best admissible candidate, or the error that says why none is.
     fn conclude(&self, candidates: Vec<Candidate>) -> Result<Plan, Error> {
-        let (selected, chosen) = select(&candidates)
-            .ok_or_else(|| no_candidate(&candidates, self.options().length_factor, self.request.tau))?;
+        let (selected, chosen) = select(&candidates).ok_or_else(|| self.no_candidate(&candidates))?;
         let reference = self.reference(chosen.curve, chosen.spec.pass);
         Ok(Plan { candidates, selected, chosen, reference })
     }
@@ -310,10 +352,15 @@ impl Task {
 /// The least cost among the admissible candidates, ties to the shorter path, and
 /// among equal curves to the first (the same curve can come from two frames).
 fn select(candidates: &[Candidate]) -> Option<(usize, Assessed)> {
+    best(candidates, |verdict| verdict == Verdict::Admissible)
+}
+
+/// The least cost among the candidates whose verdict `keeps`, ties as `select`'s.
+fn best(candidates: &[Candidate], keeps: impl Fn(Verdict) -> bool) -> Option<(usize, Assessed)> {
     let mut best: Option<(usize, Assessed)> = None;
     for (i, c) in candidates.iter().enumerate() {
         let Candidate::Assessed(a) = c else { continue };
-        if a.verdict != Verdict::Admissible {
+        if !keeps(a.verdict) {
             continue;
         }
         let better = match &best {
@@ -325,6 +372,26 @@ fn select(candidates: &[Candidate]) -> Option<(usize, Assessed)> {
         }
     }
     best
+}
+
+impl Task<'_> {
+    /// The error when nothing is admissible: limits that no candidate meets name the
+    /// shortest tau that some candidate would (those candidates are free of obstacles);
+    /// else candidates that collide name the obstacle of the best of them.
+    fn no_candidate(&self, candidates: &[Candidate]) -> Error {
+        let (length_factor, tau) = (self.options().length_factor, self.request.tau);
+        let error = no_candidate(candidates, length_factor, tau);
+        let blocked = || {
+            let (_, a) = best(candidates, |verdict| matches!(verdict, Verdict::Collides { .. }))?;
+            let Verdict::Collides { obstacle } = a.verdict else { return None };
+            let &found = self.among.obstacles.get(obstacle)?;
+            Some(Error::Blocked { index: obstacle, obstacle: found })
+        };
+        match error {
+            Error::NoAdmissibleCandidate { .. } => blocked().unwrap_or(error),
+            _ => error,
+        }
+    }
 }
 
 /// The error when nothing is admissible: limits that no candidate meets name the

@@ -1,0 +1,144 @@
+//! The robot's circle (radius `robot_radius` about the axle centre) against round
+//! obstacles: the clearance of a position, and the check of a candidate path that the
+//! planner drops colliding candidates with (docs/future_work.md, Obstacles).
+
+use crate::numerics::geometry::Vec2;
+use crate::planning::course::Obstacle;
+use crate::planning::path::Curve;
+
+/// The clearance (m) a planned axle path keeps from every obstacle beyond the robot's
+/// circle: the closed loop deviates from its plan. Measured (PIC and STC, d = (0.1,
+/// -0.1), the paper's gains, 28 start/goal pairs without obstacles): the axle's largest
+/// distance from its planned path is 4 cm for PIC (the start transient while xi learns
+/// d) and 2 cm for STC, 5.8 cm after a 60 deg start mismatch; 0.1 m covers those with
+/// room for the larger mismatches of paths that bend around an obstacle.
+pub const MARGIN: f64 = 0.1;
+
+/// The least step (m of path) of the path check: where the path passes within a few mm
+/// of its required clearance the check samples it every RESOLUTION, so the clearance it
+/// guarantees is the required one less RESOLUTION / 2.
+pub const RESOLUTION: f64 = 2e-3;
+
+/// The most samples the check takes of one path; a path that needs more (its bound on
+/// |P'| is not finite) counts as colliding.
+const MAX_SAMPLES: usize = 1 << 16;
+
+/// The clearance of a single obstacle: the distance between its circle and the robot's
+/// of `robot_radius` at `position` (m), negative where they overlap.
+fn gap(position: Vec2, obstacle: &Obstacle, robot_radius: f64) -> f64 {
+    (position - obstacle.centre).norm() - obstacle.radius - robot_radius
+}
+
+/// The nearest obstacle to the robot's circle at `position`: its index and clearance.
+pub fn nearest(position: Vec2, obstacles: &[Obstacle], robot_radius: f64) -> Option<(usize, f64)> {
+    obstacles.iter().map(|o| gap(position, o, robot_radius)).enumerate().min_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+/// The distance (m) from the robot's circle at `position` (its axle centre) to the
+/// nearest obstacle: negative where they overlap, +inf with no obstacle.
+pub fn clearance(position: Vec2, obstacles: &[Obstacle], robot_radius: f64) -> f64 {
+    nearest(position, obstacles, robot_radius).map_or(f64::INFINITY, |(_, c)| c)
+}
+
+/// The obstacles a plan keeps clear of, and the robot's radius (m); values taken as they
+/// are (`detour::plan_among` checks them).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Surroundings<'a> {
+    pub obstacles: &'a [Obstacle],
+    pub robot_radius: f64,
+}
+
+impl Surroundings<'_> {
+    /// No obstacle: every path is free.
+    pub const NONE: Surroundings<'static> = Surroundings { obstacles: &[], robot_radius: 0.0 };
+
+    /// The first obstacle (index) that the path `origin + curve(sigma)` brings within its
+    /// required clearance, for a robot whose axle centre is within `inflation` (m) of
+    /// the curve (0 for an axle path, l for the paper's controlled point); `None` when
+    /// the path is free.
+    ///
+    /// Required of obstacle i: MARGIN, or less where the path's start or end is closer
+    /// to it than that (a robot that starts or stops beside an obstacle; the tracking
+    /// error is small there), never below 0. The check steps along sigma by the slack
+    /// over the required clearances (at least RESOLUTION of path) divided by the exact
+    /// bound on |P'| (`Curve::peak_speed`): no point between two samples can be nearer
+    /// to an obstacle than the slack allows, however thin the obstacle.
+    pub fn collision(&self, curve: &Curve, origin: Vec2, inflation: f64) -> Option<usize> {
+        if self.obstacles.is_empty() {
+            return None;
+        }
+        let radius = self.robot_radius + inflation;
+        let at = |sigma: f64| origin + curve.point(sigma);
+        let (start, end) = (at(0.0), at(1.0));
+        let required: Vec<f64> =
+            self.obstacles.iter().map(|o| gap(start, o, radius).min(gap(end, o, radius)).clamp(0.0, MARGIN)).collect();
+        // the least slack over the required clearances at sigma, and its obstacle
+        let slack = |sigma: f64| {
+            let p = at(sigma);
+            self.obstacles
+                .iter()
+                .zip(&required)
+                .map(|(o, r)| gap(p, o, radius) - r)
+                .enumerate()
+                .fold((0, f64::INFINITY), |best, next| if next.1 < best.1 { next } else { best })
+        };
+        let speed = curve.peak_speed();
+        let mut sigma = 0.0;
+        for _ in 0..MAX_SAMPLES {
+            let (nearest, slack) = slack(sigma);
+            // a slack that is not a number (a path that is not finite) collides
+            if slack.is_nan() || slack < 0.0 {
+                return Some(nearest);
+            }
+            if sigma >= 1.0 {
+                return None;
+            }
+            sigma = (sigma + slack.max(RESOLUTION) / speed).min(1.0);
+        }
+        Some(slack(sigma).0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::planning::path::Family;
+
+    #[test]
+    fn clearance_is_the_gap_between_circles() {
+        let obstacles = [
+            Obstacle { centre: Vec2::new(2.0, 0.0), radius: 0.5 },
+            Obstacle { centre: Vec2::new(0.0, -1.0), radius: 0.2 },
+        ];
+        assert_eq!(clearance(Vec2::ZERO, &[], 0.3), f64::INFINITY);
+        assert!((clearance(Vec2::ZERO, &obstacles, 0.3) - 0.5).abs() < 1e-15);
+        assert_eq!(nearest(Vec2::ZERO, &obstacles, 0.3).map(|n| n.0), Some(1));
+        assert!(clearance(Vec2::new(1.5, 0.0), &obstacles, 0.3) < 0.0);
+    }
+
+    #[test]
+    fn peak_speed_bounds_the_speed() {
+        for (family, phi) in [(Family::Qy, 0.0), (Family::Cy, 1.2), (Family::Cx, 0.4), (Family::Cy, 2.9)] {
+            let curve = Curve::new(family, Vec2::new(3.0, 2.0), 0.7, phi, 0.2).unwrap();
+            let sampled = (0..=10_000).map(|k| curve.derivative(k as f64 / 1e4).norm()).fold(0.0, f64::max);
+            let bound = curve.peak_speed();
+            assert!(bound >= sampled * (1.0 - 1e-12) && bound <= sampled * (1.0 + 1e-6), "{family:?}: {bound} vs {sampled}");
+        }
+    }
+
+    #[test]
+    fn a_thin_obstacle_across_a_straight_path_is_found() {
+        // the straight line from (-3, 0) to the goal at (0, 0), an obstacle of 1 mm on it
+        let curve = Curve::new(Family::Qy, Vec2::new(-3.0, 0.0), 0.0, 0.0, 0.0).unwrap();
+        let thin = [Obstacle { centre: Vec2::new(-1.234, 0.0), radius: 1e-3 }];
+        let among = Surroundings { obstacles: &thin, robot_radius: 0.0 };
+        assert_eq!(among.collision(&curve, Vec2::ZERO, 0.0), Some(0));
+        // beside it by more than the margin: free; by less: not
+        let beside = |y: f64| [Obstacle { centre: Vec2::new(-1.234, y), radius: 1e-3 }];
+        let free = beside(MARGIN + 2e-3);
+        assert_eq!(Surroundings { obstacles: &free, ..among }.collision(&curve, Vec2::ZERO, 0.0), None);
+        let close = beside(MARGIN - 1e-3);
+        assert_eq!(Surroundings { obstacles: &close, ..among }.collision(&curve, Vec2::ZERO, 0.0), Some(0));
+        assert_eq!(Surroundings::NONE.collision(&curve, Vec2::ZERO, 0.0), None);
+    }
+}
