@@ -5,7 +5,7 @@
 use crate::numerics::geometry::{n, u, Pose};
 use crate::planning::course::Obstacle;
 use crate::planning::error::Error;
-use crate::planning::obstacles::{clearance, nearest, Surroundings, MARGIN};
+use crate::planning::obstacles::{clearance, nearest, segment_clearance, Surroundings, MARGIN};
 use crate::planning::options::{Request, Target};
 use crate::planning::planner::{plan, plan_clear_of, Plan};
 use std::f64::consts::TAU;
@@ -17,12 +17,11 @@ const RING_ANGLES: usize = 12;
 /// clearance from the blocker, more than the margin so that the legs can arrive
 /// tangentially without grazing it.
 const RING_GAP: f64 = 1.5 * MARGIN;
-/// Levels of the search: a leg of a one-via detour that is blocked may get a via-pose of
-/// its own, once.
-const LEVELS: usize = 2;
-/// The most leg plans one search makes (its cost bound: a plan among 5 obstacles costs
-/// about 0.1 ms).
-const MAX_LEG_PLANS: usize = 400;
+/// After the first free route, this many more via-poses are tried for a shorter one.
+const MORE_VIAS: usize = 4;
+/// The most leg plans one search makes (its cost bound: a heading-exact plan among a
+/// few obstacles costs about 0.4 ms).
+const MAX_LEG_PLANS: usize = 100;
 
 /// Plans `request` among `obstacles` for a robot of `robot_radius` (m): one plan when a
 /// direct candidate is free, else the legs through the via-poses found (consecutive, from
@@ -55,7 +54,7 @@ pub fn plan_among(request: &Request, obstacles: &[Obstacle], robot_radius: f64) 
         Err(Error::Blocked { index, obstacle }) => (index, obstacle),
         Err(e) => return Err(e),
     };
-    let route = (1..=LEVELS).find_map(|levels| search.detour(request, blocker.0, levels));
+    let route = search.detour(request, blocker.0);
     let route = route.ok_or(Error::NoFreePath { index: blocker.0, obstacle: blocker.1 })?;
     Ok(search.retimed(request, route))
 }
@@ -67,50 +66,129 @@ fn length(route: &Route) -> f64 {
     route.iter().map(|(_, p)| p.chosen.length).sum()
 }
 
+/// The shortest route found so far, and how many via-poses were tried since the first.
+#[derive(Default)]
+struct Best {
+    route: Option<Route>,
+    length: f64,
+    since: usize,
+}
+
+impl Best {
+    /// What one via-pose gave: a free route or none.
+    fn offer(&mut self, route: Option<Route>) {
+        if self.route.is_some() {
+            self.since += 1;
+        }
+        let Some(route) = route else { return };
+        let total = length(&route);
+        if self.route.is_none() || total < self.length {
+            (self.route, self.length) = (Some(route), total);
+        }
+    }
+
+    /// Whether MORE_VIAS via-poses were tried since the first route was found.
+    fn is_done(&self) -> bool {
+        self.since >= MORE_VIAS
+    }
+
+    /// Whether a route found is no longer than `estimate`, a lower bound of another's.
+    fn beats(&self, estimate: f64) -> bool {
+        self.route.is_some() && self.length <= estimate
+    }
+}
+
 /// One via-pose search: the obstacles, and the leg plans it may still make.
 struct Search<'a> {
     among: Surroundings<'a>,
     budget: usize,
 }
 
+/// What the direct plan of a leg gave: `None` where it was not planned (the budget spent,
+/// or not needed).
+type Outcome = Option<Result<Plan, Error>>;
+
+/// A via-pose tried: the straight-line length through it, and its two legs' requests with
+/// what their direct plans gave.
+struct Tried {
+    estimate: f64,
+    legs: [(Request, Outcome); 2],
+}
+
 impl Search<'_> {
-    /// The leg's direct plan, or with `levels` left, a detour around what blocks it;
-    /// `None` also once the budget is spent.
-    fn route(&mut self, request: &Request, levels: usize) -> Option<Route> {
+    /// The direct plan of a leg, while the budget lasts.
+    fn leg(&mut self, request: &Request) -> Outcome {
         self.budget = self.budget.checked_sub(1)?;
-        match plan_clear_of(request, &self.among) {
-            Ok(plan) => Some(vec![(*request, plan)]),
-            Err(Error::Blocked { index, .. }) if levels > 0 => self.detour(request, index, levels),
-            Err(_) => None,
-        }
+        Some(plan_clear_of(request, &self.among))
     }
 
-    /// The shortest free route through a via-pose on the ring around obstacle `blocker`,
-    /// each half planned directly or (with `levels` > 1) detoured once more. Vias are
-    /// tried in the order of their straight-line length, which bounds a route's from
-    /// below: the search stops at the first via that cannot beat the best route found.
-    fn detour(&mut self, request: &Request, blocker: usize, levels: usize) -> Option<Route> {
-        let mut best: Option<(f64, Route)> = None;
-        for (estimate, via) in self.vias(request, blocker) {
-            if best.as_ref().is_some_and(|(shortest, _)| estimate >= *shortest) || self.budget == 0 {
+    /// A free route through one via-pose around obstacle `blocker`, or failing that
+    /// through two: one of the first level's legs that was blocked detoured once more,
+    /// around what blocked it.
+    fn detour(&mut self, request: &Request, blocker: usize) -> Option<Route> {
+        let mut tried = Vec::new();
+        if let Some(route) = self.through_one(request, blocker, Some(&mut tried)) {
+            return Some(route);
+        }
+        let mut best = Best::default();
+        for Tried { estimate, legs: [(first, before), (second, after)] } in tried {
+            if best.is_done() || self.budget == 0 {
                 break;
             }
-            let (first, second) = split(request, via);
-            let Some(mut route) = self.route(&first, levels - 1) else { continue };
-            let Some(rest) = self.route(&second, levels - 1) else { continue };
-            route.extend(rest);
-            let total = length(&route);
-            if best.as_ref().is_none_or(|(shortest, _)| total < *shortest) {
-                best = Some((total, route));
+            if best.beats(estimate) {
+                continue;
             }
+            let after = after.or_else(|| self.leg(&second));
+            let route = match (before, after) {
+                (Some(Ok(a)), Some(Err(Error::Blocked { index, .. }))) => {
+                    self.through_one(&second, index, None).map(|rest| [vec![(first, a)], rest].concat())
+                }
+                (Some(Err(Error::Blocked { index, .. })), Some(Ok(b))) => {
+                    self.through_one(&first, index, None).map(|head| [head, vec![(second, b)]].concat())
+                }
+                _ => None,
+            };
+            best.offer(route);
         }
-        best.map(|(_, route)| route)
+        best.route
     }
 
-    /// The via-poses around obstacle `blocker`, by straight-line length start -> via ->
-    /// goal: positions on its ring (RING_ANGLES, RING_GAP) that keep MARGIN from every
-    /// obstacle, each with two headings: tangent to the ring in the sense that leads
-    /// towards the goal, and along the start-to-goal direction.
+    /// The shortest free route through one via-pose on the ring around obstacle
+    /// `blocker` (`vias`), both legs planned directly; each via-pose tried is recorded
+    /// in `tried`. A via's straight-line length bounds its route's from below: a via
+    /// that cannot beat the best route found is skipped, and the search stops MORE_VIAS
+    /// after the first found.
+    fn through_one(&mut self, request: &Request, blocker: usize, mut tried: Option<&mut Vec<Tried>>) -> Option<Route> {
+        let mut best = Best::default();
+        for (estimate, via) in self.vias(request, blocker) {
+            if best.is_done() || self.budget == 0 {
+                break;
+            }
+            if best.beats(estimate) {
+                continue;
+            }
+            let (first, second) = split(request, via);
+            let before = self.leg(&first);
+            let after = match &before {
+                Some(Ok(_)) => self.leg(&second),
+                _ => None,
+            };
+            best.offer(match (&before, &after) {
+                (Some(Ok(a)), Some(Ok(b))) => Some(vec![(first, a.clone()), (second, b.clone())]),
+                _ => None,
+            });
+            if let Some(tried) = tried.as_deref_mut() {
+                tried.push(Tried { estimate, legs: [(first, before), (second, after)] });
+            }
+        }
+        best.route
+    }
+
+    /// The via-poses around obstacle `blocker`: positions on its ring (RING_ANGLES,
+    /// RING_GAP) that keep MARGIN from every obstacle, each with two headings: tangent
+    /// to the ring in the sense that leads towards the goal, and along the start-to-goal
+    /// direction. First those whose straight legs start -> via -> goal are free of
+    /// every obstacle (their paths most often are), each group by straight-line length.
     fn vias(&self, request: &Request, blocker: usize) -> Vec<(f64, Pose)> {
         let Surroundings { obstacles, robot_radius } = self.among;
         let Some(obstacle) = obstacles.get(blocker) else { return Vec::new() };
@@ -127,12 +205,14 @@ impl Search<'_> {
             let tangent = n(angle);
             let tangent = if tangent.dot(ahead) < 0.0 { -tangent } else { tangent };
             let estimate = (at - start).norm() + (goal - at).norm();
+            let straight = |a, b| segment_clearance(a, b, obstacles, robot_radius) > 0.0;
+            let free = straight(start, at) && straight(at, goal);
             for heading in [tangent.angle(), ahead.angle()] {
-                vias.push((estimate, Pose::new(at.x, at.y, heading)));
+                vias.push((!free, estimate, Pose::new(at.x, at.y, heading)));
             }
         }
-        vias.sort_by(|a, b| a.0.total_cmp(&b.0));
-        vias
+        vias.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        vias.into_iter().map(|(_, estimate, via)| (estimate, via)).collect()
     }
 
     /// The route with the time shared out in proportion to the legs' lengths (equal

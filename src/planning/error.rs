@@ -76,7 +76,7 @@ impl fmt::Display for Error {
             Error::Blocked { index, ref obstacle } => write!(
                 f,
                 "{} blocks every candidate path: each one that fits otherwise brings the robot's circle \
-                 within {MARGIN} m of it",
+                 within the margin of it ({MARGIN} m, more after a start mismatch)",
                 Named(index, obstacle)
             ),
             Error::OverStart { index, ref obstacle } => write!(
@@ -92,7 +92,7 @@ impl fmt::Display for Error {
             Error::NoFreePath { index, ref obstacle } => write!(
                 f,
                 "no free path: {} blocks every candidate and every via-pose tried (the robot's circle must keep \
-                 {MARGIN} m from each obstacle); move it, or the start or the goal",
+                 at least {MARGIN} m from each obstacle); move it, or the start or the goal",
                 Named(index, obstacle)
             ),
             Error::InvalidObstacle { index, ref obstacle } => write!(

@@ -3,16 +3,25 @@
 //! planner drops colliding candidates with (docs/future_work.md, Obstacles).
 
 use crate::numerics::geometry::Vec2;
+use crate::numerics::math;
 use crate::planning::course::Obstacle;
 use crate::planning::path::Curve;
 
 /// The clearance (m) a planned axle path keeps from every obstacle beyond the robot's
-/// circle: the closed loop deviates from its plan. Measured (PIC and STC, d = (0.1,
-/// -0.1), the paper's gains, 28 start/goal pairs without obstacles): the axle's largest
-/// distance from its planned path is 4 cm for PIC (the start transient while xi learns
-/// d) and 2 cm for STC, 5.8 cm after a 60 deg start mismatch; 0.1 m covers those with
-/// room for the larger mismatches of paths that bend around an obstacle.
+/// circle, at the least (`margin`): the closed loop deviates from its plan. Measured
+/// (the paper's gains, d = (0.1, -0.1), 300 random start/goal pairs each, 1 to 5 m, no
+/// obstacle): the axle's largest distance from where the plan puts it at the same time
+/// is 4.1 cm for PIC (the start transient while xi learns d) with a start mismatch
+/// under 10 deg, 5.4 cm at 50 to 60 deg and 8.9 cm at 90 to 100 deg; STC's about half.
 pub const MARGIN: f64 = 0.1;
+
+/// The margin of a heading-exact path that starts with `mismatch` (rad) for a controlled
+/// point at `l` (m): MARGIN, and for the start transient's swing, which grows from 4 to
+/// 9 cm as the mismatch grows to 90 deg (`MARGIN`'s measurements), l (1 - cos mismatch) / 2
+/// more; so about 6 cm over the measured deviation at every mismatch.
+pub fn margin(mismatch: f64, l: f64) -> f64 {
+    MARGIN + 0.5 * l * (1.0 - math::sin_cos(mismatch).1)
+}
 
 /// The least step (m of path) of the path check: where the path passes within a few mm
 /// of its required clearance the check samples it every RESOLUTION, so the clearance it
@@ -40,6 +49,19 @@ pub fn clearance(position: Vec2, obstacles: &[Obstacle], robot_radius: f64) -> f
     nearest(position, obstacles, robot_radius).map_or(f64::INFINITY, |(_, c)| c)
 }
 
+/// The clearance of the robot's circle swept along the straight segment from `a` to `b`
+/// (m): the least over the obstacles of the distance from the segment to the centre,
+/// less the radii; +inf with no obstacle.
+pub fn segment_clearance(a: Vec2, b: Vec2, obstacles: &[Obstacle], robot_radius: f64) -> f64 {
+    let along = b - a;
+    let length2 = along.norm_squared();
+    let closest = |c: Vec2| match length2 > 0.0 {
+        true => a + along * ((c - a).dot(along) / length2).clamp(0.0, 1.0),
+        false => a,
+    };
+    obstacles.iter().map(|o| gap(closest(o.centre), o, robot_radius)).fold(f64::INFINITY, f64::min)
+}
+
 /// The obstacles a plan keeps clear of, and the robot's radius (m); values taken as they
 /// are (`detour::plan_among` checks them).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -57,13 +79,13 @@ impl Surroundings<'_> {
     /// the curve (0 for an axle path, l for the paper's controlled point); `None` when
     /// the path is free.
     ///
-    /// Required of obstacle i: MARGIN, or less where the path's start or end is closer
+    /// Required of obstacle i: `margin`, or less where the path's start or end is closer
     /// to it than that (a robot that starts or stops beside an obstacle; the tracking
     /// error is small there), never below 0. The check steps along sigma by the slack
     /// over the required clearances (at least RESOLUTION of path) divided by the exact
     /// bound on |P'| (`Curve::peak_speed`): no point between two samples can be nearer
     /// to an obstacle than the slack allows, however thin the obstacle.
-    pub fn collision(&self, curve: &Curve, origin: Vec2, inflation: f64) -> Option<usize> {
+    pub fn collision(&self, curve: &Curve, origin: Vec2, inflation: f64, margin: f64) -> Option<usize> {
         if self.obstacles.is_empty() {
             return None;
         }
@@ -71,7 +93,7 @@ impl Surroundings<'_> {
         let at = |sigma: f64| origin + curve.point(sigma);
         let (start, end) = (at(0.0), at(1.0));
         let required: Vec<f64> =
-            self.obstacles.iter().map(|o| gap(start, o, radius).min(gap(end, o, radius)).clamp(0.0, MARGIN)).collect();
+            self.obstacles.iter().map(|o| gap(start, o, radius).min(gap(end, o, radius)).clamp(0.0, margin)).collect();
         // the least slack over the required clearances at sigma, and its obstacle
         let slack = |sigma: f64| {
             let p = at(sigma);
@@ -114,6 +136,10 @@ mod tests {
         assert!((clearance(Vec2::ZERO, &obstacles, 0.3) - 0.5).abs() < 1e-15);
         assert_eq!(nearest(Vec2::ZERO, &obstacles, 0.3).map(|n| n.0), Some(1));
         assert!(clearance(Vec2::new(1.5, 0.0), &obstacles, 0.3) < 0.0);
+        let (a, b) = (Vec2::new(2.0, 2.0), Vec2::new(2.0, -2.0));
+        assert!((segment_clearance(a, b, &obstacles, 0.3) + 0.8).abs() < 1e-15, "through the first");
+        assert!((segment_clearance(a, a, &obstacles, 0.3) - 1.2).abs() < 1e-15, "a point");
+        assert!((segment_clearance(a, Vec2::new(2.0, 1.0), &obstacles, 0.3) - 0.2).abs() < 1e-15, "beside");
     }
 
     #[test]
@@ -122,7 +148,10 @@ mod tests {
             let curve = Curve::new(family, Vec2::new(3.0, 2.0), 0.7, phi, 0.2).unwrap();
             let sampled = (0..=10_000).map(|k| curve.derivative(k as f64 / 1e4).norm()).fold(0.0, f64::max);
             let bound = curve.peak_speed();
-            assert!(bound >= sampled * (1.0 - 1e-12) && bound <= sampled * (1.0 + 1e-6), "{family:?}: {bound} vs {sampled}");
+            assert!(
+                bound >= sampled * (1.0 - 1e-12) && bound <= sampled * (1.0 + 1e-6),
+                "{family:?}: {bound} vs {sampled}"
+            );
         }
     }
 
@@ -132,13 +161,13 @@ mod tests {
         let curve = Curve::new(Family::Qy, Vec2::new(-3.0, 0.0), 0.0, 0.0, 0.0).unwrap();
         let thin = [Obstacle { centre: Vec2::new(-1.234, 0.0), radius: 1e-3 }];
         let among = Surroundings { obstacles: &thin, robot_radius: 0.0 };
-        assert_eq!(among.collision(&curve, Vec2::ZERO, 0.0), Some(0));
+        assert_eq!(among.collision(&curve, Vec2::ZERO, 0.0, MARGIN), Some(0));
         // beside it by more than the margin: free; by less: not
         let beside = |y: f64| [Obstacle { centre: Vec2::new(-1.234, y), radius: 1e-3 }];
         let free = beside(MARGIN + 2e-3);
-        assert_eq!(Surroundings { obstacles: &free, ..among }.collision(&curve, Vec2::ZERO, 0.0), None);
+        assert_eq!(Surroundings { obstacles: &free, ..among }.collision(&curve, Vec2::ZERO, 0.0, MARGIN), None);
         let close = beside(MARGIN - 1e-3);
-        assert_eq!(Surroundings { obstacles: &close, ..among }.collision(&curve, Vec2::ZERO, 0.0), Some(0));
-        assert_eq!(Surroundings::NONE.collision(&curve, Vec2::ZERO, 0.0), None);
+        assert_eq!(Surroundings { obstacles: &close, ..among }.collision(&curve, Vec2::ZERO, 0.0, MARGIN), Some(0));
+        assert_eq!(Surroundings::NONE.collision(&curve, Vec2::ZERO, 0.0, MARGIN), None);
     }
 }

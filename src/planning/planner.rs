@@ -6,7 +6,7 @@
 use crate::numerics::geometry::{line_angle, u, wrap, Direction, Vec2};
 use crate::planning::candidate::{heading_exact_cost, Assessed, Candidate, Spec, Verdict};
 use crate::planning::error::Error;
-use crate::planning::obstacles::Surroundings;
+use crate::planning::obstacles::{margin, Surroundings, MARGIN};
 use crate::planning::options::{point_goal, DirectionMode, Follower, Options, PlannerKind, Request, PLAN_SHARE};
 use crate::planning::path::{Curve, Family};
 use crate::planning::reference::{Continuation, Law, Reference, Shape};
@@ -96,17 +96,19 @@ impl Task<'_> {
     }
 
     /// The obstacle the candidate's path collides with (`Surroundings::collision`): the
-    /// axle centre's path itself, or within l of the controlled point's.
-    fn collision(&self, curve: &Curve, pass: Direction) -> Option<usize> {
+    /// axle centre's path itself, or within l of the controlled point's; the margin
+    /// grows with the heading-exact start `mismatch` (`obstacles::margin`).
+    fn collision(&self, curve: &Curve, pass: Direction, mismatch: Option<f64>) -> Option<usize> {
         if self.among.obstacles.is_empty() {
             return None;
         }
         let (origin, shape) = self.shaped(pass);
+        let l = self.request.l;
         let inflation = match shape {
-            Shape::ControlledPoint => self.request.l,
+            Shape::ControlledPoint => l,
             Shape::Axle { .. } | Shape::ReferenceRobot => 0.0,
         };
-        self.among.collision(curve, origin, inflation)
+        self.among.collision(curve, origin, inflation, mismatch.map_or(MARGIN, |m| margin(m, l)))
     }
 
     fn reference(&self, curve: Curve, pass: Direction) -> Reference {
@@ -153,7 +155,7 @@ impl Task<'_> {
             Verdict::TooLong
         } else if bent > NEAR_CUSP {
             Verdict::NearCusp
-        } else if let Some(obstacle) = self.collision(&curve, spec.pass) {
+        } else if let Some(obstacle) = self.collision(&curve, spec.pass, mismatch) {
             Verdict::Collides { obstacle }
         } else {
             self.limits(curve, spec.pass)

@@ -1,0 +1,318 @@
+//! Planning among round obstacles (planning::obstacles, planning::detour): every planned
+//! leg keeps its clearance, the legs chain from rest to rest, the errors name the
+//! obstacle, and the closed loop (PIC and STC, d = (0.1, -0.1)) along a plan made around
+//! obstacles placed on the plan made without them keeps the robot's circle off them and
+//! ends on the goal at tau.
+
+use posereg::numerics::geometry::{wrap, Vec2};
+use posereg::planning::candidate::Verdict;
+use posereg::planning::course::Obstacle;
+use posereg::planning::detour::plan_among;
+use posereg::planning::error::Error;
+use posereg::planning::obstacles::{clearance, margin, Surroundings, MARGIN, RESOLUTION};
+use posereg::planning::options::Request;
+use posereg::planning::planner::{plan, plan_clear_of, replan, replan_clear_of};
+use posereg::planning::reference::Shape;
+use posereg::{Config, Gains, Motion, Options, Plan, PlannerKind, Pose, Regulator, Unicycle, PAPER_START};
+use proptest::prelude::*;
+use std::f64::consts::{PI, TAU};
+
+/// About the Pioneer 3-DX's half width.
+const PIONEER: f64 = 0.26;
+
+fn obstacle(x: f64, y: f64, radius: f64) -> Obstacle {
+    Obstacle { centre: Vec2::new(x, y), radius }
+}
+
+/// The paper's start (3, 2, 180 deg) to (0, 0, 0) in 30 s, the default planner.
+fn default_request() -> Request {
+    Config::default().request(PAPER_START, 0.0)
+}
+
+/// The point at half the arc length of a plan's curve.
+fn mid_length(plan: &Plan) -> Vec2 {
+    let r = &plan.reference;
+    let n = 4000;
+    let mut travelled = 0.0;
+    let mut previous = r.curve.point(0.0);
+    for k in 1..=n {
+        let p = r.curve.point(k as f64 / n as f64);
+        travelled += (p - previous).norm();
+        previous = p;
+        if travelled >= plan.chosen.length / 2.0 {
+            return r.goal + p;
+        }
+    }
+    r.goal
+}
+
+/// Where the leg's check has the robot's circle: the axle path itself, or for the paper
+/// planner's controlled point, within l of its curve (a circle inflated by l).
+fn checked_radius(plan: &Plan, robot_radius: f64, l: f64) -> f64 {
+    match plan.reference.shape {
+        Shape::ControlledPoint => robot_radius + l,
+        Shape::Axle { .. } | Shape::ReferenceRobot => robot_radius,
+    }
+}
+
+/// The least over `samples` points of the leg's path of its clearance from each obstacle
+/// beyond what the check requires of it (`Surroundings::collision`), in m.
+fn least_slack(plan: &Plan, obstacles: &[Obstacle], robot_radius: f64, l: f64, samples: usize) -> f64 {
+    let r = &plan.reference;
+    let radius = checked_radius(plan, robot_radius, l);
+    let at = |sigma: f64| r.goal + r.curve.point(sigma);
+    let margin = plan.chosen.mismatch.map_or(MARGIN, |m| margin(m, l));
+    let mut least = f64::INFINITY;
+    for o in obstacles {
+        let one = std::slice::from_ref(o);
+        let required = clearance(at(0.0), one, radius).min(clearance(at(1.0), one, radius)).clamp(0.0, margin);
+        for k in 0..=samples {
+            least = least.min(clearance(at(k as f64 / samples as f64), one, radius) - required);
+        }
+    }
+    least
+}
+
+/// The least clearance of the robot's circle along the leg's axle path (m), sampled.
+fn least_clearance(plan: &Plan, obstacles: &[Obstacle], robot_radius: f64) -> f64 {
+    let r = &plan.reference;
+    (0..=4000)
+        .map(|k| clearance(r.goal + r.curve.point(k as f64 / 4000.0), obstacles, robot_radius))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The legs chain: each starts where and when the one before ended, the last on the
+/// request's goal at its arrival time.
+fn assert_chained(legs: &[Plan], request: &Request) {
+    let mut t0 = request.t0;
+    let mut at = request.start.position();
+    for leg in legs {
+        let r = &leg.reference;
+        assert!((r.t0 - t0).abs() <= 1e-9, "t0 {} after {t0}", r.t0);
+        let start = r.goal + r.curve.point(0.0);
+        assert!((start - at).norm() <= 1e-9 || r.shape == Shape::ControlledPoint, "starts at {start:?}, not {at:?}");
+        t0 = r.t0 + r.tau;
+        at = r.goal + r.curve.point(1.0);
+    }
+    assert!((t0 - (request.t0 + request.tau)).abs() <= 1e-9, "arrives at {t0}");
+}
+
+/// What a closed loop along one plan measured: the least clearance of the robot's circle
+/// (m), and the axle's distance (m) and the heading's error (deg) at t0 + tau.
+struct Run {
+    clearance: f64,
+    axle: f64,
+    heading: f64,
+}
+
+/// The regulator of `config` following `plan` on the paper's plant (d = (0.1, -0.1)),
+/// 10 ms steps, from `start` to 2 s after the arrival.
+fn run(config: &Config, plan: &Plan, start: Pose, obstacles: &[Obstacle], robot_radius: f64) -> Run {
+    let mut regulator = Regulator::new(config, plan);
+    let plant = Unicycle::PAPER;
+    let (h, arrival) = (0.01, plan.reference.t0 + plan.reference.tau);
+    let steps = ((arrival + 2.0) / h).round() as usize;
+    let mut motion = Motion::at_rest(start);
+    let mut out = Run { clearance: f64::INFINITY, axle: f64::NAN, heading: f64::NAN };
+    for k in 0..=steps {
+        let t = k as f64 * h;
+        let tracking = regulator.track(t, &motion.pose);
+        let command = regulator.command(&tracking);
+        out.clearance = out.clearance.min(clearance(motion.pose.position(), obstacles, robot_radius));
+        if (t - arrival).abs() < h / 2.0 {
+            out.axle = (motion.pose.position() - config.goal.position()).norm();
+            out.heading = wrap(motion.pose.theta - config.goal.theta).to_degrees();
+        }
+        if k < steps {
+            motion = plant.step(motion, t, h, command, Vec2::ZERO);
+            regulator.advance(&tracking, h);
+        }
+    }
+    out
+}
+
+/// PIC and STC along a single-leg plan: the circle never touches an obstacle, and the
+/// goal is reached within 5 mm and 0.5 deg at tau.
+fn assert_closed_loops(legs: &[Plan], obstacles: &[Obstacle]) {
+    assert_eq!(legs.len(), 1, "a direct plan");
+    for gains in [Gains::PAPER_PIC, Gains::PAPER_STC] {
+        let mut config = Config::default();
+        config.set_gains(gains);
+        let run = run(&config, &legs[0], PAPER_START, obstacles, PIONEER);
+        let name = format!("{:?}", gains.kind());
+        println!(
+            "{name}: least clearance {:.4} m (planned {:.4}), at tau {:.2e} m and {:.4} deg",
+            run.clearance,
+            least_clearance(&legs[0], obstacles, PIONEER),
+            run.axle,
+            run.heading
+        );
+        assert!(run.clearance > 0.0, "{name}: the robot touches an obstacle ({:.4} m)", run.clearance);
+        assert!(run.axle < 5e-3 && run.heading.abs() < 0.5, "{name}: {:.4} m, {:.3} deg", run.axle, run.heading);
+    }
+}
+
+#[test]
+fn without_obstacles_the_plan_is_the_planners() {
+    let request = default_request();
+    assert_eq!(plan_among(&request, &[], PIONEER), Ok(vec![plan(&request).unwrap()]));
+    assert_eq!(plan_clear_of(&request, &Surroundings::NONE), plan(&request));
+    // an obstacle far from every candidate changes nothing but the path check's work
+    let far = [obstacle(9.0, 9.0, 0.1)];
+    let among = Surroundings { obstacles: &far, robot_radius: PIONEER };
+    assert_eq!(plan_clear_of(&request, &among).unwrap(), plan(&request).unwrap());
+}
+
+#[test]
+fn an_obstacle_on_the_default_plan_is_avoided() {
+    let request = default_request();
+    let direct = plan(&request).unwrap();
+    let obstacles = [obstacle(mid_length(&direct).x, mid_length(&direct).y, 0.3)];
+    assert!(least_slack(&direct, &obstacles, PIONEER, 0.1, 4000) < -0.5, "the obstacle is on the plan");
+    let legs = plan_among(&request, &obstacles, PIONEER).unwrap();
+    assert_chained(&legs, &request);
+    assert!(least_slack(&legs[0], &obstacles, PIONEER, 0.1, 4000) >= -RESOLUTION / 2.0);
+    // the candidate without the obstacle collides now, and is named so
+    let among = Surroundings { obstacles: &obstacles, robot_radius: PIONEER };
+    let assessed = plan_clear_of(&request, &among).unwrap();
+    let before = assessed.candidates[direct.selected].assessed().unwrap();
+    assert_eq!(before.verdict, Verdict::Collides { obstacle: 0 });
+    assert_closed_loops(&legs, &obstacles);
+}
+
+#[test]
+fn two_obstacles_on_the_default_plans_are_avoided() {
+    let request = default_request();
+    let first = obstacle(mid_length(&plan(&request).unwrap()).x, mid_length(&plan(&request).unwrap()).y, 0.3);
+    let around = plan_among(&request, &[first], PIONEER).unwrap();
+    let at = mid_length(&around[0]);
+    let obstacles = [first, obstacle(at.x, at.y, 0.3)];
+    let legs = plan_among(&request, &obstacles, PIONEER).unwrap();
+    assert_chained(&legs, &request);
+    assert_closed_loops(&legs, &obstacles);
+}
+
+#[test]
+fn a_large_obstacle_between_start_and_goal_takes_a_via_pose() {
+    let request = default_request();
+    let obstacles = [obstacle(1.5, 1.0, 1.2)];
+    let among = Surroundings { obstacles: &obstacles, robot_radius: PIONEER };
+    assert!(matches!(plan_clear_of(&request, &among), Err(Error::Blocked { index: 0, .. })));
+    let legs = plan_among(&request, &obstacles, PIONEER).unwrap();
+    assert!(legs.len() >= 2, "{} legs", legs.len());
+    assert_chained(&legs, &request);
+    for leg in &legs {
+        assert!(least_slack(leg, &obstacles, PIONEER, 0.1, 4000) >= -RESOLUTION / 2.0);
+    }
+}
+
+#[test]
+fn obstacles_over_the_start_or_the_goal_are_refused() {
+    let request = default_request();
+    let e = plan_among(&request, &[obstacle(9.0, 9.0, 1.0), obstacle(3.2, 2.0, 0.1)], PIONEER).unwrap_err();
+    assert_eq!(e, Error::OverStart { index: 1, obstacle: obstacle(3.2, 2.0, 0.1) });
+    assert_eq!(
+        e.to_string(),
+        "obstacle 2 (3.2, 2, 0.1) is over the start: the robot's circle there overlaps it; move the obstacle or \
+         the start"
+    );
+    let e = plan_among(&request, &[obstacle(0.0, -0.5, 0.3)], PIONEER).unwrap_err();
+    assert_eq!(e, Error::OverGoal { index: 0, obstacle: obstacle(0.0, -0.5, 0.3) });
+    assert!(e.to_string().starts_with("obstacle 1 (0, -0.5, 0.3) is over the goal"), "{e}");
+    // a robot beside an obstacle, not on it, is planned
+    assert!(plan_among(&request, &[obstacle(0.0, -0.6, 0.3)], PIONEER).is_ok());
+}
+
+#[test]
+fn a_robot_walled_in_has_no_free_path() {
+    let request = default_request();
+    let ring: Vec<Obstacle> = (0..16)
+        .map(|k| {
+            let a = k as f64 * TAU / 16.0;
+            obstacle(3.0 + 1.2 * a.cos(), 2.0 + 1.2 * a.sin(), 0.3)
+        })
+        .collect();
+    let e = plan_among(&request, &ring, PIONEER).unwrap_err();
+    let Error::NoFreePath { index, obstacle } = e else { panic!("{e}") };
+    assert_eq!(obstacle, ring[index]);
+    assert!(e.to_string().starts_with(&format!("no free path: obstacle {} (", index + 1)), "{e}");
+    assert!(e.to_string().contains("blocks every candidate and every via-pose tried"), "{e}");
+}
+
+#[test]
+fn values_that_are_not_circles_are_refused() {
+    let request = default_request();
+    for bad in [obstacle(f64::NAN, 0.0, 0.3), obstacle(1.0, 1.0, 0.0), obstacle(1.0, 1.0, f64::INFINITY)] {
+        let e = plan_among(&request, &[obstacle(9.0, 9.0, 0.1), bad], PIONEER).unwrap_err();
+        assert!(matches!(e, Error::InvalidObstacle { index: 1, .. }), "{e}");
+        assert!(e.to_string().starts_with("obstacle 2 ("), "{e}");
+    }
+    for radius in [f64::NAN, -0.1, f64::INFINITY] {
+        let e = plan_among(&request, &[obstacle(9.0, 9.0, 0.1)], radius).unwrap_err();
+        assert!(matches!(e, Error::InvalidRobotRadius { .. }), "{e}");
+    }
+}
+
+#[test]
+fn a_warm_replan_honours_the_obstacles() {
+    // mid-run, an obstacle appears on the rest of the plan
+    let config = Config::default();
+    let first = plan(&config.request(PAPER_START, 0.0)).unwrap();
+    let (t, old) = (15.0, first.reference);
+    let on = old.goal + old.curve.point(0.5);
+    let pose = Pose::new(on.x, on.y, old.direction.heading_along(old.curve.derivative(0.5)));
+    let mut request = config.request(pose, t);
+    request.tau = config.tau - t;
+    let from = old.continuation(t);
+    let ahead = old.goal + old.curve.point(0.75);
+    let obstacles = [obstacle(ahead.x, ahead.y, 0.2)];
+    let among = Surroundings { obstacles: &obstacles, robot_radius: PIONEER };
+    assert!(replan(&request, &first.chosen, &from).is_ok(), "without it, the plan continues");
+    match replan_clear_of(&request, &first.chosen, &from, &among) {
+        Ok(p) => assert!(least_slack(&p, &obstacles, PIONEER, config.l, 4000) >= -RESOLUTION / 2.0),
+        Err(e) => assert!(matches!(e, Error::Blocked { index: 0, .. }), "{e}"),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    /// Whatever the obstacles, every leg planned keeps the clearance the check requires
+    /// (the margin, less RESOLUTION / 2), sampled 2000 times along its path, and the legs
+    /// chain; what cannot be planned is an error, never a panic.
+    #[test]
+    fn every_leg_keeps_its_clearance(
+        distance in 1.0..5.0f64, bearing in -PI..PI, theta0 in -PI..PI, theta_f in -PI..PI,
+        spots in proptest::collection::vec((0.15..0.85f64, -0.8..0.8f64, 0.05..0.5f64), 1..5),
+        robot_radius in 0.0..0.35f64, paper in any::<bool>(),
+    ) {
+        let start = Pose::new(distance * bearing.cos(), distance * bearing.sin(), theta0);
+        let kind = if paper { PlannerKind::Paper } else { PlannerKind::HeadingExact };
+        let config = Config { goal: Pose::new(0.0, 0.0, theta_f), planner: Options { kind, ..Options::default() }, ..Config::default() };
+        let request = config.request(start, 0.0);
+        // obstacles about the straight line from the start to the goal
+        let (a, b) = (start.position(), config.goal.position());
+        let across = Vec2::new(a.y - b.y, b.x - a.x) * (1.0 / distance);
+        let obstacles: Vec<Obstacle> = spots
+            .iter()
+            .map(|&(along, side, radius)| {
+                let c = a + (b - a) * along + across * side;
+                obstacle(c.x, c.y, radius)
+            })
+            .collect();
+        match plan_among(&request, &obstacles, robot_radius) {
+            Ok(legs) => {
+                assert_chained(&legs, &request);
+                for leg in &legs {
+                    let slack = least_slack(leg, &obstacles, robot_radius, config.l, 2000);
+                    prop_assert!(slack >= -RESOLUTION / 2.0 - 1e-9, "{} legs: slack {slack}", legs.len());
+                }
+            }
+            Err(e) => prop_assert!(
+                matches!(e, Error::OverStart { .. } | Error::OverGoal { .. } | Error::NoFreePath { .. }
+                    | Error::NoAdmissibleCandidate { .. }),
+                "{e}"
+            ),
+        }
+    }
+}
