@@ -1,10 +1,13 @@
 //! Speed targets of the core: planning <= 50 us, a warm replan <= 200 us, controller step <= 200 ns, a 30 s closed
-//! loop at 10 ms <= 2 ms; and the bounded work of the worst admitted calls (<= 50 ms): the
-//! finest planning grid with the limits check, a huge plant step under a fast sinusoid;
-//! and the pose estimator's step with a late sample to replay.
+//! loop at 10 ms <= 2 ms; planning among 5 obstacles <= 5 ms; and the bounded work of the
+//! worst admitted calls (<= 50 ms): the finest planning grid with the limits check, a huge
+//! plant step under a fast sinusoid; and the pose estimator's step with a late sample to
+//! replay.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use posereg::control::sample::Sample;
+use posereg::planning::course::Obstacle;
+use posereg::planning::detour::plan_among;
 use posereg::planning::planner::replan;
 use posereg::robot::actuators::Actuators;
 use posereg::robot::plant::{Disturbance, Motion};
@@ -23,6 +26,25 @@ fn planning(c: &mut Criterion) {
     config.planner.kind = PlannerKind::Paper;
     c.bench_function("plan: paper start, 40 candidates a pass", |b| {
         b.iter(|| plan(black_box(PAPER_START), black_box(&config), 0.0).unwrap())
+    });
+}
+
+fn obstacles(c: &mut Criterion) {
+    // the paper's start to (0, 0, 0), a robot of 0.26 m; five obstacles of 0.2 m in a wall
+    // across the straight line, which one candidate passes; then five scattered about the
+    // way, which block every candidate: a via-pose search
+    let request = Config::default().request(PAPER_START, 0.0);
+    let at = |x: f64, y: f64| Obstacle { centre: Vec2::new(x, y), radius: 0.2 };
+    let (across, side) = (Vec2::new(-2.0, 3.0) * (0.4 / 13f64.sqrt()), Vec2::new(1.5, 1.0));
+    let wall: Vec<Obstacle> = (-2..=2).map(|k| side + across * k as f64).map(|c| at(c.x, c.y)).collect();
+    assert_eq!(plan_among(&request, &wall, 0.26).unwrap().len(), 1, "a direct plan");
+    c.bench_function("plan among 5 obstacles: a direct candidate is free", |b| {
+        b.iter(|| plan_among(black_box(&request), black_box(&wall), 0.26).unwrap())
+    });
+    let scattered = [at(1.0, 0.3), at(2.0, 1.0), at(0.5, 1.5), at(2.5, 0.0), at(1.5, 2.5)];
+    assert!(plan_among(&request, &scattered, 0.26).unwrap().len() > 1, "via-poses");
+    c.bench_function("plan among 5 obstacles: every candidate blocked, via-poses", |b| {
+        b.iter(|| plan_among(black_box(&request), black_box(&scattered), 0.26).unwrap())
     });
 }
 
@@ -140,5 +162,5 @@ fn estimator_step(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, planning, replanning, controller_step, closed_loop, worst_cases, estimator_step);
+criterion_group!(benches, planning, obstacles, replanning, controller_step, closed_loop, worst_cases, estimator_step);
 criterion_main!(benches);

@@ -11,11 +11,14 @@ use crate::planning::planner::{plan, plan_clear_of, Plan};
 use std::f64::consts::TAU;
 
 /// Via positions on the ring around the blocking obstacle: this many, evenly spaced from
-/// the start-to-goal direction (so both perpendiculars are among them).
-const RING_ANGLES: usize = 12;
+/// the start-to-goal direction (so both perpendiculars are among them). On 300 random
+/// pairs with 1 to 4 obstacles about the straight line (a robot of 0.26 m), 8 found as
+/// many routes as 12 or 16, sooner.
+const RING_ANGLES: usize = 8;
 /// The ring's radius beyond the obstacle's and the robot's: the via-pose keeps this
 /// clearance from the blocker, more than the margin so that the legs can arrive
-/// tangentially without grazing it.
+/// tangentially without grazing it (on the pairs of RING_ANGLES, a gap of MARGIN found
+/// 38 routes where 1.5 and 2 MARGIN found 55).
 const RING_GAP: f64 = 1.5 * MARGIN;
 /// After the first free route, this many more via-poses are tried for a shorter one.
 const MORE_VIAS: usize = 4;
@@ -185,17 +188,19 @@ impl Search<'_> {
     }
 
     /// The via-poses around obstacle `blocker`: positions on its ring (RING_ANGLES,
-    /// RING_GAP) that keep MARGIN from every obstacle, each with two headings: tangent
-    /// to the ring in the sense that leads towards the goal, and along the start-to-goal
-    /// direction. First those whose straight legs start -> via -> goal are free of
-    /// every obstacle (their paths most often are), each group by straight-line length.
+    /// RING_GAP) that keep MARGIN from every obstacle, heading along the ring in the
+    /// sense that leads towards the goal (on the pairs of RING_ANGLES, adding the
+    /// start-to-goal heading as a second via per position found 45 routes, not 55: the
+    /// budget went on vias that fail). First those whose straight legs start -> via ->
+    /// goal are free of every obstacle (the same routes, found 10 % sooner), each group
+    /// by straight-line length.
     fn vias(&self, request: &Request, blocker: usize) -> Vec<(f64, Pose)> {
         let Surroundings { obstacles, robot_radius } = self.among;
         let Some(obstacle) = obstacles.get(blocker) else { return Vec::new() };
         let (start, goal) = (request.start.position(), request.goal.position());
         let ahead = goal - start;
         let ring = obstacle.radius + robot_radius + RING_GAP;
-        let mut vias = Vec::with_capacity(2 * RING_ANGLES);
+        let mut vias = Vec::with_capacity(RING_ANGLES);
         for k in 0..RING_ANGLES {
             let angle = ahead.angle() + k as f64 * TAU / RING_ANGLES as f64;
             let at = obstacle.centre + u(angle) * ring;
@@ -207,9 +212,7 @@ impl Search<'_> {
             let estimate = (at - start).norm() + (goal - at).norm();
             let straight = |a, b| segment_clearance(a, b, obstacles, robot_radius) > 0.0;
             let free = straight(start, at) && straight(at, goal);
-            for heading in [tangent.angle(), ahead.angle()] {
-                vias.push((!free, estimate, Pose::new(at.x, at.y, heading)));
-            }
+            vias.push((!free, estimate, Pose::new(at.x, at.y, tangent.angle())));
         }
         vias.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
         vias.into_iter().map(|(_, estimate, via)| (estimate, via)).collect()

@@ -33,9 +33,12 @@ pub const RESOLUTION: f64 = 2e-3;
 const MAX_SAMPLES: usize = 1 << 16;
 
 /// The clearance of a single obstacle: the distance between its circle and the robot's
-/// of `robot_radius` at `position` (m), negative where they overlap.
+/// of `robot_radius` at `position` (m), negative where they overlap. (The root of the
+/// squared distance: correctly rounded everywhere, and several times cheaper than
+/// `hypot`, which the path check would spend most of its time in; the distances here
+/// are far from overflowing.)
 fn gap(position: Vec2, obstacle: &Obstacle, robot_radius: f64) -> f64 {
-    (position - obstacle.centre).norm() - obstacle.radius - robot_radius
+    (position - obstacle.centre).norm_squared().sqrt() - obstacle.radius - robot_radius
 }
 
 /// The nearest obstacle to the robot's circle at `position`: its index and clearance.

@@ -11,8 +11,9 @@ use crate::numerics::geometry::{frame, wrap, Direction, Pose, Vec2};
 use crate::planning::candidate::Assessed;
 use crate::planning::course::Course;
 use crate::planning::error::Error;
+use crate::planning::obstacles::Surroundings;
 use crate::planning::options::{DirectionMode, Follower, Options, PlannerKind, Request, Target};
-use crate::planning::planner::{plan, replan, Plan};
+use crate::planning::planner::{plan, replan_clear_of, Plan};
 use crate::planning::reference::{Reference, Shape};
 use crate::robot::command::Command;
 use crate::robot::limits::{Limited, Limits};
@@ -312,8 +313,9 @@ impl Regulator {
     /// and the tracker's paths carry the heading in their tangent. `None` when no replan
     /// was due, else the attempt.
     ///
-    /// The new plan (`planner::replan`) runs from the pose at t to the same goal at the
-    /// same arrival time, in the same motion direction (a flip mid-run would be a cusp),
+    /// The new plan (`planner::replan_clear_of`: `config.course`'s obstacles are kept
+    /// clear of) runs from the pose at t to the same goal at the same arrival time, in
+    /// the same motion direction (a flip mid-run would be a cusp),
     /// continuing the reference's speed and acceleration (`reference::Law::Continued`). Its path starts
     /// where the robot is, so the tracking error drops to about 0 (exactly 0 with the
     /// heading-exact planner's zero-mismatch cubic) and the commands change only by the
@@ -384,7 +386,9 @@ impl Regulator {
         request.goal = moved_back(&config.goal, offset);
         request.tau = arrival - t;
         request.options.direction_mode = direction_mode;
-        let plan = replan(&request, path, &reference.continuation(t));
+        let Course { obstacles, robot_radius, .. } = &config.course;
+        let among = Surroundings { obstacles, robot_radius: *robot_radius };
+        let plan = replan_clear_of(&request, path, &reference.continuation(t), &among);
         Some(Attempt { t, cause, error: e, offset, plan })
     }
 
