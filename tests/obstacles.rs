@@ -105,17 +105,25 @@ struct Run {
     heading: f64,
 }
 
-/// The regulator of `config` following `plan` on the paper's plant (d = (0.1, -0.1)),
-/// 10 ms steps, from `start` to 2 s after the arrival.
-fn run(config: &Config, plan: &Plan, start: Pose, obstacles: &[Obstacle], robot_radius: f64) -> Run {
-    let mut regulator = Regulator::new(config, plan);
+/// Regulators of `config` following the legs in turn on the paper's plant (d = (0.1,
+/// -0.1)), 10 ms steps, from `start` to 2 s after the arrival; each leg's from its t0,
+/// its controller from rest (the route's regulator, which carries the states across the
+/// legs, comes with the waypoints).
+fn run(config: &Config, legs: &[Plan], start: Pose, obstacles: &[Obstacle], robot_radius: f64) -> Run {
+    let last = &legs[legs.len() - 1].reference;
     let plant = Unicycle::PAPER;
-    let (h, arrival) = (0.01, plan.reference.t0 + plan.reference.tau);
+    let (h, arrival) = (0.01, last.t0 + last.tau);
     let steps = ((arrival + 2.0) / h).round() as usize;
     let mut motion = Motion::at_rest(start);
     let mut out = Run { clearance: f64::INFINITY, axle: f64::NAN, heading: f64::NAN };
+    let mut next = 0;
+    let mut regulator = Regulator::new(config, &legs[0]);
     for k in 0..=steps {
         let t = k as f64 * h;
+        if next < legs.len() && t >= legs[next].reference.t0 - h / 2.0 {
+            regulator = Regulator::new(config, &legs[next]);
+            next += 1;
+        }
         let tracking = regulator.track(t, &motion.pose);
         let command = regulator.command(&tracking);
         out.clearance = out.clearance.min(clearance(motion.pose.position(), obstacles, robot_radius));
@@ -131,24 +139,24 @@ fn run(config: &Config, plan: &Plan, start: Pose, obstacles: &[Obstacle], robot_
     out
 }
 
-/// PIC and STC along a single-leg plan: the circle never touches an obstacle, and the
-/// goal is reached within 5 mm and 0.5 deg at tau.
-fn assert_closed_loops(legs: &[Plan], obstacles: &[Obstacle]) {
-    assert_eq!(legs.len(), 1, "a direct plan");
+/// PIC and STC along the legs: the circle never touches an obstacle, and the goal is
+/// reached within 5 mm and `degrees` at tau.
+fn assert_closed_loops(legs: &[Plan], obstacles: &[Obstacle], degrees: f64) {
     for gains in [Gains::PAPER_PIC, Gains::PAPER_STC] {
         let mut config = Config::default();
         config.set_gains(gains);
-        let run = run(&config, &legs[0], PAPER_START, obstacles, PIONEER);
+        let run = run(&config, legs, PAPER_START, obstacles, PIONEER);
         let name = format!("{:?}", gains.kind());
+        let planned = legs.iter().map(|leg| least_clearance(leg, obstacles, PIONEER)).fold(f64::INFINITY, f64::min);
         println!(
-            "{name}: least clearance {:.4} m (planned {:.4}), at tau {:.2e} m and {:.4} deg",
+            "{name}, {} legs: least clearance {:.4} m (planned {planned:.4}), at tau {:.2e} m and {:.4} deg",
+            legs.len(),
             run.clearance,
-            least_clearance(&legs[0], obstacles, PIONEER),
             run.axle,
             run.heading
         );
         assert!(run.clearance > 0.0, "{name}: the robot touches an obstacle ({:.4} m)", run.clearance);
-        assert!(run.axle < 5e-3 && run.heading.abs() < 0.5, "{name}: {:.4} m, {:.3} deg", run.axle, run.heading);
+        assert!(run.axle < 5e-3 && run.heading.abs() < degrees, "{name}: {:.4} m, {:.3} deg", run.axle, run.heading);
     }
 }
 
@@ -170,6 +178,7 @@ fn an_obstacle_on_the_default_plan_is_avoided() {
     let obstacles = [obstacle(mid_length(&direct).x, mid_length(&direct).y, 0.3)];
     assert!(least_slack(&direct, &obstacles, PIONEER, 0.1, 4000) < -0.5, "the obstacle is on the plan");
     let legs = plan_among(&request, &obstacles, PIONEER).unwrap();
+    assert_eq!(legs.len(), 1, "a direct plan");
     assert_chained(&legs, &request);
     assert!(least_slack(&legs[0], &obstacles, PIONEER, 0.1, 4000) >= -RESOLUTION / 2.0);
     // the candidate without the obstacle collides now, and is named so
@@ -177,7 +186,7 @@ fn an_obstacle_on_the_default_plan_is_avoided() {
     let assessed = plan_clear_of(&request, &among).unwrap();
     let before = assessed.candidates[direct.selected].assessed().unwrap();
     assert_eq!(before.verdict, Verdict::Collides { obstacle: 0 });
-    assert_closed_loops(&legs, &obstacles);
+    assert_closed_loops(&legs, &obstacles, 0.5);
 }
 
 #[test]
@@ -188,8 +197,9 @@ fn two_obstacles_on_the_default_plans_are_avoided() {
     let at = mid_length(&around[0]);
     let obstacles = [first, obstacle(at.x, at.y, 0.3)];
     let legs = plan_among(&request, &obstacles, PIONEER).unwrap();
+    assert_eq!(legs.len(), 1, "a direct plan");
     assert_chained(&legs, &request);
-    assert_closed_loops(&legs, &obstacles);
+    assert_closed_loops(&legs, &obstacles, 0.5);
 }
 
 #[test]
@@ -204,6 +214,9 @@ fn a_large_obstacle_between_start_and_goal_takes_a_via_pose() {
     for leg in &legs {
         assert!(least_slack(leg, &obstacles, PIONEER, 0.1, 4000) >= -RESOLUTION / 2.0);
     }
+    // the last leg, 1 m in 5 s from rest with its controller from rest (the disturbance
+    // not yet learnt), ends 0.42 (STC) to 0.49 deg (PIC) off: within 1 deg
+    assert_closed_loops(&legs, &obstacles, 1.0);
 }
 
 #[test]
