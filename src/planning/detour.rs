@@ -20,11 +20,18 @@ const RING_ANGLES: usize = 8;
 /// tangentially without grazing it (on the pairs of RING_ANGLES, a gap of MARGIN found
 /// 38 routes where 1.5 and 2 MARGIN found 55).
 const RING_GAP: f64 = 1.5 * MARGIN;
+/// A leg shorter than this (straight, in units of l) is short: PIC and STC steer the
+/// controlled point only, so at rest on a via-pose the heading drifts under d2 until the
+/// integral states cancel it, and the next leg pulls it back onto the path only like
+/// exp(-s / l) per metre s of path (METHOD.md 11.2). Routes with a short leg are taken
+/// only where no other is found.
+const MIN_LEG: f64 = 8.0;
 /// After the first free route, this many more via-poses are tried for a shorter one.
 const MORE_VIAS: usize = 4;
-/// The most leg plans one search makes (its cost bound: a heading-exact plan among a
-/// few obstacles costs about 0.4 ms).
-const MAX_LEG_PLANS: usize = 100;
+/// The most leg plans one search makes, its cost bound (a heading-exact plan among a few
+/// obstacles costs about 0.4 ms): on the pairs of RING_ANGLES, 60 found the routes 100
+/// did.
+const MAX_LEG_PLANS: usize = 60;
 
 /// Plans `request` among `obstacles` for a robot of `robot_radius` (m): one plan when a
 /// direct candidate is free, else the legs through the via-poses found (consecutive, from
@@ -69,11 +76,23 @@ fn length(route: &Route) -> f64 {
     route.iter().map(|(_, p)| p.chosen.length).sum()
 }
 
-/// The shortest route found so far, and how many via-poses were tried since the first.
+/// Whether a leg is short (MIN_LEG).
+fn is_short(leg: &Request) -> bool {
+    (leg.goal.position() - leg.start.position()).norm() < MIN_LEG * leg.l
+}
+
+/// How a route ranks: those without a short leg first, each by length (m).
+type Rank = (bool, f64);
+
+fn rank(route: &Route) -> Rank {
+    (route.iter().any(|(leg, _)| is_short(leg)), length(route))
+}
+
+/// The best route found so far, and how many via-poses were tried since the first.
 #[derive(Default)]
 struct Best {
     route: Option<Route>,
-    length: f64,
+    rank: Rank,
     since: usize,
 }
 
@@ -84,9 +103,9 @@ impl Best {
             self.since += 1;
         }
         let Some(route) = route else { return };
-        let total = length(&route);
-        if self.route.is_none() || total < self.length {
-            (self.route, self.length) = (Some(route), total);
+        let rank = rank(&route);
+        if self.route.is_none() || rank < self.rank {
+            (self.route, self.rank) = (Some(route), rank);
         }
     }
 
@@ -95,9 +114,10 @@ impl Best {
         self.since >= MORE_VIAS
     }
 
-    /// Whether a route found is no longer than `estimate`, a lower bound of another's.
-    fn beats(&self, estimate: f64) -> bool {
-        self.route.is_some() && self.length <= estimate
+    /// Whether a route found ranks before any of a via-pose with this rank's lower bound
+    /// (whether its straight legs are short, its straight-line length).
+    fn beats(&self, estimate: Rank) -> bool {
+        self.route.is_some() && self.rank <= estimate
     }
 }
 
@@ -114,7 +134,7 @@ type Outcome = Option<Result<Plan, Error>>;
 /// A via-pose tried: the straight-line length through it, and its two legs' requests with
 /// what their direct plans gave.
 struct Tried {
-    estimate: f64,
+    estimate: Rank,
     legs: [(Request, Outcome); 2],
 }
 
@@ -191,10 +211,11 @@ impl Search<'_> {
     /// RING_GAP) that keep MARGIN from every obstacle, heading along the ring in the
     /// sense that leads towards the goal (on the pairs of RING_ANGLES, adding the
     /// start-to-goal heading as a second via per position found 45 routes, not 55: the
-    /// budget went on vias that fail). First those whose straight legs start -> via ->
-    /// goal are free of every obstacle (the same routes, found 10 % sooner), each group
-    /// by straight-line length.
-    fn vias(&self, request: &Request, blocker: usize) -> Vec<(f64, Pose)> {
+    /// budget went on vias that fail). Those with a short straight leg (MIN_LEG) last,
+    /// and before them those whose straight legs start -> via -> goal cross an obstacle
+    /// (the same routes, found 10 % sooner); each group by straight-line length, and
+    /// with it the rank that bounds their routes' from below.
+    fn vias(&self, request: &Request, blocker: usize) -> Vec<(Rank, Pose)> {
         let Surroundings { obstacles, robot_radius } = self.among;
         let Some(obstacle) = obstacles.get(blocker) else { return Vec::new() };
         let (start, goal) = (request.start.position(), request.goal.position());
@@ -209,13 +230,14 @@ impl Search<'_> {
             }
             let tangent = n(angle);
             let tangent = if tangent.dot(ahead) < 0.0 { -tangent } else { tangent };
-            let estimate = (at - start).norm() + (goal - at).norm();
+            let (before, after) = ((at - start).norm(), (goal - at).norm());
+            let short = before.min(after) < MIN_LEG * request.l;
             let straight = |a, b| segment_clearance(a, b, obstacles, robot_radius) > 0.0;
-            let free = straight(start, at) && straight(at, goal);
-            vias.push((!free, estimate, Pose::new(at.x, at.y, tangent.angle())));
+            let blocked = !(straight(start, at) && straight(at, goal));
+            vias.push((short, blocked, before + after, Pose::new(at.x, at.y, tangent.angle())));
         }
-        vias.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
-        vias.into_iter().map(|(_, estimate, via)| (estimate, via)).collect()
+        vias.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)).then(a.2.total_cmp(&b.2)));
+        vias.into_iter().map(|(short, _, length, via)| ((short, length), via)).collect()
     }
 
     /// The route with the time shared out in proportion to the legs' lengths (equal
