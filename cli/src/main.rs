@@ -6,7 +6,8 @@
 use evaluation::cases::{self, value};
 use posereg::parameters::table::{Kind, Param, Parameter, PLANT, REGULATOR, RUN, SENSOR, START_POSE};
 use posereg::planning::candidate::Verdict;
-use posereg::{simulate, Candidate, Enumeration, Outcome, Plan, Push, Scenario, Vec2};
+use posereg::runtime::sim::GoalChange;
+use posereg::{simulate, Candidate, Enumeration, Outcome, Plan, Pose, Push, Scenario, Vec2};
 use serde_json::{json, Value};
 use std::process::ExitCode;
 
@@ -56,7 +57,8 @@ fn usage() -> String {
 PoseRegulator parameters: {}
 Unicycle parameters: {}
 Sensor parameters (the pose the regulator gets; the default is exact): {}
-Run: {} push=start:duration:vx:vy (repeatable)
+Run: {} push=start:duration:vx:vy goal_change=t:x:y:theta:tau (repeatable;
+tau counted from the start time)
 A name both FMUs have ({}) sets both; regulator.NAME or plant.NAME sets one.
 Angles in rad; enumerations by code. `plan` prints the candidates and the choice as JSON;
 `simulate` prints a JSON summary and, with --csv, writes the sampled trajectory;
@@ -70,22 +72,31 @@ Angles in rad; enumerations by code. `plan` prints the candidates and the choice
     )
 }
 
+/// The numbers of `name = text`, separated by ':'.
+fn numbers(name: &str, text: &str) -> Result<Vec<f64>, String> {
+    text.split(':').map(|p| p.trim().parse().map_err(|_| format!("{name} = '{text}': '{p}' is not a number"))).collect()
+}
+
 fn push(text: &str) -> Result<Push, String> {
-    let parts: Vec<f64> = text
-        .split(':')
-        .map(|p| p.trim().parse().map_err(|_| format!("push = '{text}': '{p}' is not a number")))
-        .collect::<Result<_, _>>()?;
-    let [start, duration, vx, vy] = parts[..] else {
+    let [start, duration, vx, vy] = numbers("push", text)?[..] else {
         return Err(format!("push = '{text}' must be start:duration:vx:vy"));
     };
     Ok(Push { start, duration, velocity: Vec2::new(vx, vy) })
 }
 
+fn goal_change(text: &str) -> Result<GoalChange, String> {
+    let [t, x, y, theta, tau] = numbers("goal_change", text)?[..] else {
+        return Err(format!("goal_change = '{text}' must be t:x:y:theta:tau"));
+    };
+    Ok(GoalChange { t, goal: Pose::new(x, y, theta), tau })
+}
+
 /// Sets `name` (optionally `regulator.`, `plant.` or `sensor.` scoped) in every group that has it.
 fn apply(scenario: &mut Scenario, name: &str, text: &str) -> Result<(), String> {
-    if name == "push" {
-        scenario.pushes.push(push(text)?);
-        return Ok(());
+    match name {
+        "push" => return Ok(scenario.pushes.push(push(text)?)),
+        "goal_change" => return Ok(scenario.goal_changes.push(goal_change(text)?)),
+        _ => {}
     }
     let (scope, bare) = match name.split_once('.') {
         Some((scope @ ("regulator" | "plant" | "sensor"), bare)) => (Some(scope), bare),
@@ -238,10 +249,13 @@ fn execute(args: &[String]) -> Result<Value, String> {
     let (command, scenario, csv) = parse(args)?;
     match command.as_str() {
         "plan" => {
-            let (_, plan) =
+            let (_, plans) =
                 posereg::start(&scenario.config, scenario.start, scenario.start_time).map_err(|e| e.to_string())?;
-            let plan = plan.ok_or("the stabiliser (controller 4) plans nothing: there is no path to print")?;
-            Ok(plan_json(&plan))
+            match &plans[..] {
+                [] => Err("the stabiliser (controller 4) plans nothing: there is no path to print".into()),
+                [plan] => Ok(plan_json(plan)),
+                legs => Ok(json!({"legs": legs.iter().map(plan_json).collect::<Vec<_>>()})),
+            }
         }
         "simulate" => {
             let outcome = simulate(&scenario).map_err(|e| e.to_string())?;
@@ -249,8 +263,12 @@ fn execute(args: &[String]) -> Result<Value, String> {
                 write_csv(path, &outcome)?;
             }
             let last = outcome.trajectory.last().ok_or("the run has no samples")?;
-            Ok(json!({"summary": outcome.summary, "final_time": last.t, "final_pose": last.pose,
-                      "plan": outcome.plan.as_ref().map(chosen_json)}))
+            let mut summary = json!({"summary": outcome.summary, "final_time": last.t, "final_pose": last.pose,
+                                     "plan": outcome.plan.as_ref().map(chosen_json)});
+            if !outcome.later_legs.is_empty() {
+                summary["later_legs"] = outcome.later_legs.iter().map(chosen_json).collect();
+            }
+            Ok(summary)
         }
         "parameters" => Ok(parameters_json()),
         _ => Err(usage()),

@@ -184,6 +184,20 @@ impl Controller {
         }
     }
 
+    /// The controller for the controlled point `to` where it was `from` (a route's next
+    /// leg in the other direction): the integral state's commands at the heading of `s`
+    /// stay the same. PIC's xi is in command units already; STC's q is in the z plane,
+    /// where the same commands move z = p + s l u(theta) differently for each s.
+    pub fn redirected(&self, from: &VirtualPoint, to: &VirtualPoint, s: &Sample) -> Controller {
+        match self.gains {
+            Gains::Stc { .. } => {
+                let held = from.inverse_along(s.axes, self.state);
+                Controller { state: to.velocity(s.theta, held), ..*self }
+            }
+            Gains::Pic { .. } | Gains::Tracker { .. } | Gains::Stabiliser { .. } => *self,
+        }
+    }
+
     /// Forward-Euler update over a step of h seconds with the sample at its start.
     pub fn advance(&mut self, vp: &VirtualPoint, s: &Sample, h: f64) {
         match self.gains {

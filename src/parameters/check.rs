@@ -80,10 +80,14 @@ pub fn validate<S>(table: &[Param<S>], s: &S) -> Result<(), Error> {
     table.iter().try_for_each(|p| p.check(s))
 }
 
-/// Checks the regulator's parameters, a start pose and a start time t0 (s).
+/// Checks the regulator's parameters, a start pose and a start time t0 (s); waypoints
+/// need a controller that plans (their times are the route's to check: `plan_route`).
 fn validate_start(config: &Config, start: &Pose, t0: f64) -> Result<(), Error> {
     validate(MEASURED_POSE, start)?;
     validate(REGULATOR, config)?;
+    if !config.controller.plans() && !config.course.waypoints.is_empty() {
+        return Err(Error::WaypointsUnplanned);
+    }
     Parameter::StartTime.check(t0).map(|_| ())
 }
 
@@ -94,9 +98,9 @@ pub fn plan(start: Pose, config: &Config, t0: f64) -> Result<Plan, Error> {
     Ok(planner::plan(&config.request(start, t0))?)
 }
 
-/// The regulator of `config` from `start` at `t0` (with its plan, if its controller
-/// follows one), once every value is checked.
-pub fn start(config: &Config, start: Pose, t0: f64) -> Result<(Regulator, Option<Plan>), Error> {
+/// The regulator of `config` from `start` at `t0` (with the plans of its route's legs,
+/// if its controller follows one), once every value is checked.
+pub fn start(config: &Config, start: Pose, t0: f64) -> Result<(Regulator, Vec<Plan>), Error> {
     validate_start(config, &start, t0)?;
     Ok(Regulator::start(config, start, t0)?)
 }
@@ -109,6 +113,12 @@ pub fn simulate(scenario: &Scenario) -> Result<Outcome, Error> {
     validate(SENSOR, &scenario.sensor)?;
     for push in &scenario.pushes {
         validate(PUSH, push)?;
+    }
+    // a goal change's values obey the goal's and tau's rules, its time the start time's
+    for change in &scenario.goal_changes {
+        let changed = Config { goal: change.goal, tau: change.tau, ..scenario.config.clone() };
+        validate(REGULATOR, &changed)?;
+        Parameter::StartTime.check(change.t)?;
     }
     if scenario.steps() < 1.0 {
         return Err(Error::EmptyRun { start_time: scenario.start_time, stop_time: scenario.stop_time });

@@ -20,6 +20,8 @@ pub enum Error {
     NotANumber { parameter: Parameter, text: String },
     /// The run's stop time is not after its start time.
     EmptyRun { start_time: f64, stop_time: f64 },
+    /// Waypoints given to the stabiliser, which plans nothing.
+    WaypointsUnplanned,
     /// No plan could be made.
     Plan(PlanError),
 }
@@ -55,6 +57,11 @@ impl fmt::Display for Error {
             Error::EmptyRun { start_time, stop_time } => {
                 write!(f, "the stop time {stop_time} s must be after the start time {start_time} s")
             }
+            Error::WaypointsUnplanned => write!(
+                f,
+                "waypoints need a controller that follows a plan (PIC, STC or the tracker): the stabiliser \
+                 (controller 4) steers to the goal without one"
+            ),
             Error::Plan(ref e) => write!(f, "{e}"),
         }
     }

@@ -21,11 +21,66 @@ pub enum Error {
     /// With the given limits no candidate can be followed in tau; `bound` is the limit
     /// that sets the best-fitting candidate's minimum_tau.
     TauTooShort { tau: f64, minimum_tau: f64, bound: Bound },
+    /// A waypoint (numbered from 1) whose time or pose cannot start a leg.
+    Waypoint { index: usize, t: f64, fault: Fault },
+    /// Leg `leg` (from 1) of a route of `legs` found no plan: it runs from the start or
+    /// waypoint `leg - 1` to waypoint `leg` or, the last, to the goal.
+    Leg { leg: usize, legs: usize, error: Box<Error> },
+    /// A new goal's arrival (s) leaves less than `least` seconds after `from`, the time
+    /// its leg starts (the goal change, or the last waypoint).
+    ArrivalTooSoon { arrival: f64, from: f64, least: f64 },
+    /// A goal change at `t` (s) found no plan (`Regulator::retarget`).
+    GoalChange { t: f64, error: Box<Error> },
+}
+
+/// What is wrong with a waypoint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Fault {
+    /// Its pose or time is not a finite number.
+    NotFinite,
+    /// Not after the previous waypoint's time (s).
+    NotIncreasing { previous: f64 },
+    /// Not after the start time t0 (s).
+    NotAfterStart { t0: f64 },
+    /// Not before the arrival t0 + tau (s).
+    NotBeforeArrival { arrival: f64 },
+}
+
+/// "the start" or "waypoint k", "waypoint k" or "the goal": the ends of leg `leg` of `legs`.
+fn ends(leg: usize, legs: usize) -> (String, String) {
+    let from = if leg == 1 { "the start".to_string() } else { format!("waypoint {}", leg - 1) };
+    let to = if leg == legs { "the goal".to_string() } else { format!("waypoint {leg}") };
+    (from, to)
 }
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
+            Error::Waypoint { index, t, fault } => {
+                write!(f, "waypoint {index} (t = {t} s): ")?;
+                match fault {
+                    Fault::NotFinite => write!(f, "its pose and time must be finite numbers"),
+                    Fault::NotIncreasing { previous } => {
+                        write!(f, "times must increase (waypoint {} is at {previous} s)", index - 1)
+                    }
+                    Fault::NotAfterStart { t0 } => write!(f, "its time must be after the start time {t0} s"),
+                    Fault::NotBeforeArrival { arrival } => {
+                        write!(f, "its time must be before the arrival t0 + tau = {arrival} s; raise tau")
+                    }
+                }
+            }
+            Error::Leg { leg, legs, ref error } => {
+                let (from, to) = ends(leg, legs);
+                write!(f, "leg {leg}, from {from} to {to}: {error}")
+            }
+            Error::ArrivalTooSoon { arrival, from, least } => write!(
+                f,
+                "the arrival t0 + tau = {arrival} s leaves {:.3} s after {from} s, where the path to the new goal \
+                 starts (the change, or the last waypoint): a new path needs at least {least:.3} s (FINAL_WINDOW tau) \
+                 to be tracked to its end; give a later arrival",
+                arrival - from
+            ),
+            Error::GoalChange { t, ref error } => write!(f, "the goal change at t = {t} s: {error}"),
             Error::StartOnGoal { distance } => write!(
                 f,
                 "the start is already on the goal (the controlled point is {distance:.3e} m from it): \

@@ -1,7 +1,7 @@
 //! Layer 3, planning: the four candidate families (`path`), the reference they become in
 //! time with its time law and nominal peaks (`reference`), the candidates' assessment and
-//! cost (`candidate`), and the planner that picks one (`planner`). Imports numerics and
-//! the robot model.
+//! cost (`candidate`), the planner that picks one (`planner`) and the route of legs
+//! through waypoints (`route`). Imports numerics and the robot model.
 
 pub mod candidate;
 pub mod course;
@@ -10,3 +10,4 @@ pub mod options;
 pub mod path;
 pub mod planner;
 pub mod reference;
+pub mod route;

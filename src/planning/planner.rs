@@ -240,6 +240,14 @@ pub fn plan(request: &Request) -> Result<Plan, Error> {
     Task::new(request, None).plan()
 }
 
+/// Plans the request with the full search of `plan`, its reference continuing the
+/// running motion `from` (`Law::Continued`) instead of starting at rest: a new goal
+/// mid-run (`Regulator::retarget`), where the warm start of `replan` has no previous
+/// candidate to start from.
+pub fn plan_continuing(request: &Request, from: &Continuation) -> Result<Plan, Error> {
+    Task::new(request, Some(*from)).plan()
+}
+
 /// Replans mid-run: from the request's start (the measured pose) at its t0 (now), with
 /// tau the time left to the arrival, continuing the running reference's motion `from`
 /// (`Reference::continuation`) in `Law::Continued`. Warm-started: the previous

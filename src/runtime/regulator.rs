@@ -12,8 +12,9 @@ use crate::planning::candidate::Assessed;
 use crate::planning::course::Course;
 use crate::planning::error::Error;
 use crate::planning::options::{DirectionMode, Follower, Options, PlannerKind, Request, Target};
-use crate::planning::planner::{plan, replan, Plan};
+use crate::planning::planner::{plan, plan_continuing, replan, Plan};
 use crate::planning::reference::{Reference, Shape};
+use crate::planning::route::plan_route;
 use crate::robot::command::Command;
 use crate::robot::limits::{Limited, Limits};
 use crate::robot::virtual_point::VirtualPoint;
@@ -84,6 +85,8 @@ pub enum Cause {
     /// The identified turning point moved by more than MIN_OFFSET from the one the plan
     /// was made for.
     Identified,
+    /// The goal or its arrival time changed (`Regulator::retarget`).
+    Goal,
 }
 
 /// A replan the regulator attempted: why, the tracking error |z - z_d| (m) it started
@@ -163,6 +166,9 @@ pub struct Tracking {
     pub clipped: bool,
     /// The errors the terminal law corrects, when it is due (`Settling`).
     pub terminal: Option<Settling>,
+    /// The controlled point's motion direction on the leg tracked: a route's next leg
+    /// may take the other (`Regulator::advance` switches to it).
+    pub direction: Direction,
 }
 
 /// After the arrival time, with a sensor whose position is noisy, PIC and STC stop
@@ -202,13 +208,39 @@ struct Terminal {
     reach: f64,
 }
 
-/// What the controller steers by. (One per regulator, read every step: boxing the
-/// larger variant would only add an indirection.)
-#[allow(clippy::large_enum_variant)]
+/// One leg of the route: the reference it runs and its candidate (a replan replaces
+/// both), the pose it ends on, and its planned duration tau (s), which the replans'
+/// final window is a share of.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct Leg {
+    reference: Reference,
+    path: Assessed,
+    goal: Pose,
+    tau: f64,
+}
+
+impl Leg {
+    // a clone, not a copy: `Reference` holds a time law that need not stay `Copy`
+    #[allow(clippy::clone_on_copy)]
+    fn of(plan: &Plan, goal: Pose, tau: f64) -> Leg {
+        Leg { reference: plan.reference.clone(), path: plan.chosen, goal, tau }
+    }
+}
+
+/// The leg active at `t`: the first whose arrival is after t, the last after them all.
+/// Without waypoints the one leg, with no search.
+fn leg_at(legs: &[Leg], t: f64) -> usize {
+    match legs.len() {
+        1 => 0,
+        n => legs.iter().position(|leg| t < leg.reference.t0 + leg.reference.tau).unwrap_or(n - 1),
+    }
+}
+
+/// What the controller steers by.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 enum Guide {
-    /// The planned reference and the candidate it runs.
-    Path { reference: Reference, path: Assessed },
+    /// The route's legs in time order (`planning::route`; one without waypoints).
+    Route(Vec<Leg>),
     /// The goal pose itself: the stabiliser plans nothing.
     Goal(Pose),
 }
@@ -233,6 +265,8 @@ enum Guide {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Regulator {
     guide: Guide,
+    /// The controlled point the controller's state is for: the direction of the leg
+    /// last advanced on.
     point: VirtualPoint,
     controller: Controller,
     target: Target,
@@ -256,31 +290,39 @@ pub struct Regulator {
     /// The turning-point offset c (m) the plan was made for: the pose and goal are moved
     /// c back along their headings (0: the reported point).
     offset: f64,
+    /// The run's start time t0 (s): a new goal's tau counts from it (`retarget`).
+    start_time: f64,
 }
 
 impl Regulator {
     /// The regulator for `plan`, which `planner::plan` made with the same `config`; the
     /// stabiliser ignores it (`Regulator::start` makes none for it).
     pub fn new(config: &Config, plan: &Plan) -> Regulator {
-        Regulator::build(config, Some(plan))
+        Regulator::build(config, std::slice::from_ref(plan), plan.reference.t0)
     }
 
-    /// Plans from `start` at `t0` when the controller follows a path, and builds the
-    /// regulator; the plan, when one was made. The values are taken as they are:
-    /// `parameters::start` checks them first.
-    pub fn start(config: &Config, start: Pose, t0: f64) -> Result<(Regulator, Option<Plan>), Error> {
+    /// Plans from `start` at `t0` when the controller follows a path, through the
+    /// waypoints of `config.course` (`planning::route`), and builds the regulator; the
+    /// plans of the legs (none for the stabiliser, one without waypoints). The values are
+    /// taken as they are: `parameters::start` checks them first.
+    pub fn start(config: &Config, start: Pose, t0: f64) -> Result<(Regulator, Vec<Plan>), Error> {
         if !config.controller.plans() {
-            return Ok((Regulator::build(config, None), None));
+            return Ok((Regulator::build(config, &[], t0), Vec::new()));
         }
-        let plan = plan(&config.request(start, t0))?;
-        Ok((Regulator::new(config, &plan), Some(plan)))
+        let plans = plan_route(&config.request(start, t0), &config.course.waypoints)?;
+        Ok((Regulator::build(config, &plans, t0), plans))
     }
 
-    fn build(config: &Config, plan: Option<&Plan>) -> Regulator {
-        let plan = plan.filter(|_| config.controller.plans());
+    /// The regulator following `plans`, the legs of a route to the goal through the
+    /// waypoints of `config.course` (the last, or the only one, ends on the goal).
+    fn build(config: &Config, plans: &[Plan], t0: f64) -> Regulator {
+        let plans = if config.controller.plans() { plans } else { &[] };
+        let goal = |k: usize| if k + 1 == plans.len() { config.goal } else { config.course.waypoints[k].pose };
+        let legs = plans.iter().enumerate().map(|(k, p)| Leg::of(p, goal(k), p.reference.tau)).collect();
+        let first = plans.first();
         Regulator {
-            guide: plan.map_or(Guide::Goal(config.goal), |p| Guide::Path { reference: p.reference, path: p.chosen }),
-            point: VirtualPoint { l: config.l, direction: plan.map_or(Direction::Forward, |p| p.chosen.spec.pass) },
+            guide: if plans.is_empty() { Guide::Goal(config.goal) } else { Guide::Route(legs) },
+            point: VirtualPoint { l: config.l, direction: first.map_or(Direction::Forward, |p| p.chosen.spec.pass) },
             controller: Controller::new(config.tracker_gains()),
             // the heading-exact reference and the baselines put the axle centre on the goal
             target: match (config.planner.kind, config.controller.steers_virtual_point()) {
@@ -290,7 +332,7 @@ impl Regulator {
             limits: config.planner.limits,
             wheels: config.wheels,
             previous: None,
-            planned_at: plan.map_or(0.0, |p| p.reference.t0),
+            planned_at: first.map_or(0.0, |p| p.reference.t0),
             terminal: {
                 let reach = TERMINAL_REACH * config.estimator.sigma_xy;
                 let applies = config.controller.steers_virtual_point() && reach > 0.0;
@@ -299,6 +341,7 @@ impl Regulator {
             identifier: (config.identify == Identification::On && config.planner.kind == PlannerKind::HeadingExact)
                 .then(Identifier::default),
             offset: 0.0,
+            start_time: t0,
         }
     }
 
@@ -344,13 +387,15 @@ impl Regulator {
         if config.replan.is_off() && identified.is_none() {
             return None;
         }
-        let Guide::Path { reference, path } = &self.guide else { return None };
+        let Guide::Route(legs) = &self.guide else { return None };
+        let Leg { reference, path, goal, tau } = &legs[leg_at(legs, t)];
         if reference.shape == Shape::ControlledPoint {
             return None;
         }
+        // a leg's own arrival and goal: never across a waypoint
         let arrival = reference.t0 + reference.tau;
-        let near = (pose.position() - config.goal.position()).norm() < FINAL_DISTANCE * config.l;
-        if arrival - t < FINAL_WINDOW * config.tau || near {
+        let near = (pose.position() - goal.position()).norm() < FINAL_DISTANCE * config.l;
+        if arrival - t < FINAL_WINDOW * tau || near {
             return None;
         }
         let Replanning { period, error } = config.replan;
@@ -375,15 +420,11 @@ impl Regulator {
         } else {
             return None;
         };
-        let direction_mode = match self.point.direction {
-            Direction::Forward => DirectionMode::Forward,
-            Direction::Backward => DirectionMode::Backward,
-        };
         let offset = identified.filter(|_| cause == Cause::Identified).unwrap_or(self.offset);
         let mut request = config.request(moved_back(pose, offset), t);
-        request.goal = moved_back(&config.goal, offset);
+        request.goal = moved_back(goal, offset);
         request.tau = arrival - t;
-        request.options.direction_mode = direction_mode;
+        request.options.direction_mode = forced(path.spec.pass);
         let plan = replan(&request, path, &reference.continuation(t));
         Some(Attempt { t, cause, error: e, offset, plan })
     }
@@ -391,10 +432,69 @@ impl Regulator {
     /// Takes the attempt's plan, if it made one; the next attempt counts from it either way.
     pub fn adopt(&mut self, attempt: &Attempt) {
         self.planned_at = attempt.t;
-        if let Ok(plan) = &attempt.plan {
-            self.guide = Guide::Path { reference: plan.reference, path: plan.chosen };
+        if let (Ok(plan), Guide::Route(legs)) = (&attempt.plan, &mut self.guide) {
+            let k = leg_at(legs, attempt.t);
+            let leg = &mut legs[k];
+            *leg = Leg::of(plan, leg.goal, leg.tau);
             self.offset = attempt.offset;
         }
+    }
+
+    /// Plans to the goal and arrival of `config` (its goal; tau counted from the run's
+    /// start time, so the arrival is t0 + tau in absolute time) from `pose` at `t`, and
+    /// follows the new plan; `None` for the stabiliser, which steers to the new goal.
+    /// While the last leg runs (always without waypoints), the new path starts at the
+    /// pose and continues the reference's motion (`planner::plan_continuing`,
+    /// `Law::Continued`): in the running direction while the reference moves (the other
+    /// would reverse v at once), in either when no path fits that way or the reference
+    /// is at rest (after the arrival). Before it, the route's waypoints stay as planned
+    /// (the robot stops at each) and only the last leg, not begun yet, is planned again,
+    /// from the last waypoint at rest. An arrival less than FINAL_WINDOW tau after the
+    /// new path's start is refused, as any planning failure, with `Error::GoalChange`
+    /// naming the change; the regulator is then unchanged.
+    pub fn retarget(&mut self, config: &Config, t: f64, pose: &Pose) -> Result<Option<Plan>, Error> {
+        let changed = |error| Error::GoalChange { t, error: Box::new(error) };
+        let Guide::Route(legs) = &mut self.guide else {
+            self.guide = Guide::Goal(config.goal);
+            return Ok(None);
+        };
+        let (last, arrival, goal) =
+            (legs.len() - 1, self.start_time + config.tau, moved_back(&config.goal, self.offset));
+        let running = leg_at(legs, t) == last;
+        // the last leg starts at the change, or at the last waypoint
+        let (start, from) = match running {
+            true => (moved_back(pose, self.offset), t),
+            false => (moved_back(&legs[last - 1].goal, self.offset), legs[last].reference.t0),
+        };
+        let least = FINAL_WINDOW * config.tau;
+        if arrival.is_nan() || arrival - from < least {
+            return Err(changed(Error::ArrivalTooSoon { arrival, from, least }));
+        }
+        let mut request = config.request(start, from);
+        (request.goal, request.tau) = (goal, arrival - from);
+        let plan = match running {
+            true => {
+                let reference = &legs[last].reference;
+                let motion = reference.continuation(t);
+                let mut ahead = request;
+                ahead.options.direction_mode = forced(reference.direction);
+                let moving = motion.speed > 0.0 && request.options.direction_mode == DirectionMode::Auto;
+                let kept = moving.then(|| plan_continuing(&ahead, &motion).ok()).flatten();
+                kept.map_or_else(|| plan_continuing(&request, &motion), Ok).map_err(changed)?
+            }
+            false => {
+                plan(&request).map_err(|e| changed(Error::Leg { leg: last + 1, legs: last + 1, error: e.into() }))?
+            }
+        };
+        // the leg's duration from its start: the final window's share
+        let leg = &mut legs[last];
+        let begin = if running { leg.reference.t0 + leg.reference.tau - leg.tau } else { from };
+        *leg = Leg::of(&plan, config.goal, arrival - begin);
+        if let Some(terminal) = self.terminal.as_mut() {
+            terminal.goal = config.goal;
+        }
+        self.planned_at = t;
+        Ok(Some(plan))
     }
 
     /// The tracking quantities at `t`: for PIC and STC of the controlled point and
@@ -412,12 +512,15 @@ impl Regulator {
     pub fn track_estimated(&self, t: f64, given: &Pose, disturbance: Option<(f64, f64)>) -> Tracking {
         let pose = &moved_back(given, self.offset);
         let axes = frame(pose.theta);
+        let mut point = self.point;
         let (z, z_d, z_d_dot, (heading, turn_rate)) = match &self.guide {
-            Guide::Path { reference, .. } => {
+            Guide::Route(legs) => {
+                let Leg { reference, path, .. } = &legs[leg_at(legs, t)];
+                point.direction = path.spec.pass;
                 let (z_d, z_d_dot) = reference.at(t);
                 match self.controller.gains().kind().steers_virtual_point() {
                     // PIC and STC steer by z_d' alone: no reference heading to compute
-                    true => (self.point.point_along(pose, axes.0), z_d, z_d_dot, (0.0, 0.0)),
+                    true => (point.point_along(pose, axes.0), z_d, z_d_dot, (0.0, 0.0)),
                     false => (pose.position(), z_d, z_d_dot, reference.heading(t)),
                 }
             }
@@ -425,19 +528,28 @@ impl Regulator {
         };
         let e = z - z_d;
         // |e| only where it may exceed the limit: under 0.98 m^2 the root is below 1 m
-        let far = e.norm_squared() > NEAR_LIMIT && matches!(self.guide, Guide::Path { .. });
+        let far = e.norm_squared() > NEAR_LIMIT && matches!(self.guide, Guide::Route(_));
         let distance = if far { e.norm() } else { 0.0 };
         let clipped = far && distance > MAX_CORRECTION;
         let e = if clipped { e * (MAX_CORRECTION / distance) } else { e };
         let sample = Sample { theta: pose.theta, e, z_d_dot, heading, turn_rate, axes };
-        let terminal = self.settling(t, pose, &sample, disturbance);
-        Tracking { pose: *given, z, z_d, sample, clipped, terminal }
+        let direction = point.direction;
+        let terminal = self.settling(t, pose, &sample, direction, disturbance);
+        Tracking { pose: *given, z, z_d, sample, clipped, terminal, direction }
     }
 
     /// The terminal law's errors at `t` from `pose`, when it is due (`Settling`).
-    fn settling(&self, t: f64, pose: &Pose, sample: &Sample, disturbance: Option<(f64, f64)>) -> Option<Settling> {
+    fn settling(
+        &self,
+        t: f64,
+        pose: &Pose,
+        sample: &Sample,
+        direction: Direction,
+        disturbance: Option<(f64, f64)>,
+    ) -> Option<Settling> {
         let Terminal { goal, reach } = self.terminal?;
-        let Guide::Path { reference, .. } = &self.guide else { return None };
+        // the final goal only: after the last leg's arrival
+        let reference = &self.last_leg()?.reference;
         let offset = self.regulated_point(pose) - goal.position();
         // a pose that is not finite is not near
         let near = offset.norm() < reach;
@@ -446,7 +558,7 @@ impl Regulator {
         }
         let hold = match disturbance {
             Some((d1, d2)) => Command { v: -d1, omega: -d2 },
-            None => self.controller.output(&self.point, &Sample { e: Vec2::ZERO, z_d_dot: Vec2::ZERO, ..*sample }),
+            None => self.output(direction, &Sample { e: Vec2::ZERO, z_d_dot: Vec2::ZERO, ..*sample }),
         };
         Some(Settling { along: sample.axes.0.dot(offset), heading: wrap(pose.theta - goal.theta), hold })
     }
@@ -460,7 +572,7 @@ impl Regulator {
 
     fn limited(&self, tracking: &Tracking) -> Limited {
         let mut w = match tracking.terminal {
-            None => self.controller.output(&self.point, &tracking.sample),
+            None => self.output(tracking.direction, &tracking.sample),
             Some(Settling { along, heading, hold }) => {
                 Command { v: hold.v - TERMINAL_RATE * along, omega: hold.omega - TERMINAL_RATE * heading }
             }
@@ -479,7 +591,13 @@ impl Regulator {
     /// integration: a limited command no longer follows the states, so integrating would
     /// only wind them up, and holding them needs no gain of its own as back-calculation
     /// would). Records the command and h for the next rate limit.
+    ///
+    /// On the first sample of a leg in the other direction it first switches the
+    /// controlled point and the controller's state to it (`Controller::redirected`).
     pub fn advance(&mut self, tracking: &Tracking, h: f64) {
+        if tracking.direction != self.point.direction {
+            (self.controller, self.point) = self.switched(tracking.direction, &tracking.sample);
+        }
         let mut limited = false;
         // what was sent matters only to the limits and the identification
         if self.limits.any() || self.identifier.is_some() {
@@ -499,18 +617,39 @@ impl Regulator {
         }
     }
 
-    /// The chosen path; `None` for the stabiliser.
-    pub fn path(&self) -> Option<&Assessed> {
+    /// The controller's commands for `sample` with the controlled point in `direction`:
+    /// with its own state, or on the first sample of a leg in the other direction
+    /// (before `advance` switches to it) as they will be there.
+    fn output(&self, direction: Direction, sample: &Sample) -> Command {
+        if direction == self.point.direction {
+            return self.controller.output(&self.point, sample);
+        }
+        let (controller, point) = self.switched(direction, sample);
+        controller.output(&point, sample)
+    }
+
+    /// The controller and its controlled point for the other `direction`.
+    fn switched(&self, direction: Direction, sample: &Sample) -> (Controller, VirtualPoint) {
+        let point = VirtualPoint { direction, ..self.point };
+        (self.controller.redirected(&self.point, &point, sample), point)
+    }
+
+    /// The last leg, which ends on the goal: its leg of the route.
+    fn last_leg(&self) -> Option<&Leg> {
         match &self.guide {
-            Guide::Path { path, .. } => Some(path),
+            Guide::Route(legs) => legs.last(),
             Guide::Goal(_) => None,
         }
     }
+
+    /// The chosen path of the last leg (the only one without waypoints); `None` for the
+    /// stabiliser.
+    pub fn path(&self) -> Option<&Assessed> {
+        self.last_leg().map(|leg| &leg.path)
+    }
+    /// The reference of the last leg (the only one without waypoints).
     pub fn reference(&self) -> Option<&Reference> {
-        match &self.guide {
-            Guide::Path { reference, .. } => Some(reference),
-            Guide::Goal(_) => None,
-        }
+        self.last_leg().map(|leg| &leg.reference)
     }
     pub fn controller(&self) -> &Controller {
         &self.controller
@@ -531,6 +670,14 @@ impl Regulator {
             Target::VirtualPoint => self.point.point(pose),
             Target::Axle => pose.position(),
         }
+    }
+}
+
+/// The direction mode that keeps `direction`.
+fn forced(direction: Direction) -> DirectionMode {
+    match direction {
+        Direction::Forward => DirectionMode::Forward,
+        Direction::Backward => DirectionMode::Backward,
     }
 }
 

@@ -29,6 +29,15 @@ impl Push {
     }
 }
 
+/// A new goal and arrival from `t` (s) on: tau counted from the run's start time
+/// (`Regulator::retarget`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GoalChange {
+    pub t: f64,
+    pub goal: Pose,
+    pub tau: f64,
+}
+
 /// One closed-loop run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Scenario {
@@ -40,6 +49,9 @@ pub struct Scenario {
     #[serde(default)]
     pub sensor: Sensor,
     pub pushes: Vec<Push>,
+    /// Goal changes in time order, each made at the first sample at or after its time.
+    #[serde(default)]
+    pub goal_changes: Vec<GoalChange>,
     /// t0 (s): the plan is made and tau counted from here.
     pub start_time: f64,
     /// The run ends at t0 + n step_size with n = round((stop_time - t0) / step_size).
@@ -58,6 +70,7 @@ impl Default for Scenario {
             plant: Unicycle::PAPER,
             sensor: Sensor::default(),
             pushes: Vec::new(),
+            goal_changes: Vec::new(),
             start_time: 0.0,
             stop_time: 32.0,
             step_size: 0.01,
@@ -123,11 +136,16 @@ pub struct Replan {
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Outcome {
-    /// `None` for the stabiliser, which plans nothing.
+    /// The first leg's plan (the only one without waypoints); `None` for the
+    /// stabiliser, which plans nothing.
     pub plan: Option<Plan>,
+    /// The plans of the route's later legs, in order (`planning::route`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub later_legs: Vec<Plan>,
     pub trajectory: Vec<Record>,
     pub summary: Summary,
-    /// Every replan attempted (`Regulator::replan_if_due`), in time order.
+    /// Every replan attempted (`Regulator::replan_if_due`) and goal change made
+    /// (`Cause::Goal`), in time order.
     pub replans: Vec<Replan>,
 }
 
@@ -144,15 +162,20 @@ impl Scenario {
 
 /// Runs the scenario: plans at t0 from the start pose (unless the controller needs no
 /// plan), then closes the loop through the sensor and the estimate, replanning when it
-/// is due. The values are taken as they are: `parameters::simulate` checks them first
+/// is due and planning to each new goal at its change (an error if none fits). The values are taken as they are: `parameters::simulate` checks them first
 /// (a scenario of at least one step, every value within its rule).
 pub fn run(scenario: &Scenario) -> Result<Outcome, Error> {
     let steps = scenario.steps() as usize;
     let mut sampler = Sampler::new(scenario.start_time);
     // the plan and the estimate start from what the sensor shows at t0, as in an FMI master
     let first = sampler.read(&scenario.sensor, scenario.start_time, scenario.start).pose;
-    let (mut regulator, plan) = Regulator::start(&scenario.config, first, scenario.start_time)?;
+    let (mut regulator, mut plans) = Regulator::start(&scenario.config, first, scenario.start_time)?;
+    let later_legs = plans.split_off(plans.len().min(1));
+    let plan = plans.pop();
     let h = scenario.step_size;
+    // the goal changes' config; one copy per run
+    let mut config = scenario.config.clone();
+    let mut changes = scenario.goal_changes.iter().peekable();
     // the robot starts at rest (what the actuators deliver is part of the plant's state)
     let mut motion = Motion::at_rest(scenario.start);
     let mut trajectory = Vec::with_capacity(steps + 1);
@@ -163,7 +186,13 @@ pub fn run(scenario: &Scenario) -> Result<Outcome, Error> {
         let reading = sampler.read(&scenario.sensor, t, motion.pose);
         estimator.observe(t, reading.pose);
         let estimate = estimator.estimate();
-        if let Some(attempt) = regulator.replan_if_due(&scenario.config, t, &estimate) {
+        // the half-step margin makes sampled times like 9.999999 s count as 10 s
+        while let Some(change) = changes.next_if(|c| t >= c.t - h / 2.0) {
+            (config.goal, config.tau) = (change.goal, change.tau);
+            let plan = regulator.retarget(&config, t, &estimate)?;
+            replans.push(Replan { t, cause: Cause::Goal, path: plan.map(|p| p.chosen) });
+        }
+        if let Some(attempt) = regulator.replan_if_due(&config, t, &estimate) {
             replans.push(Replan { t, cause: attempt.cause, path: attempt.plan.ok().map(|p| p.chosen) });
         }
         let tracking = regulator.track_estimated(t, &estimate, Some(estimator.disturbance()));
@@ -178,18 +207,19 @@ pub fn run(scenario: &Scenario) -> Result<Outcome, Error> {
             estimator.predict(command, h);
         }
     }
-    let summary = Summary { replans: replans.len(), ..summarize(scenario, &regulator, &trajectory) };
-    Ok(Outcome { plan, trajectory, summary, replans })
+    let summary = Summary { replans: replans.len(), ..summarize(scenario, &config, &regulator, &trajectory) };
+    Ok(Outcome { plan, later_legs, trajectory, summary, replans })
 }
 
-fn summarize(scenario: &Scenario, regulator: &Regulator, trajectory: &[Record]) -> Summary {
-    let goal = scenario.config.goal;
+/// The run's summary towards the goal and arrival of `config` (the last goal change's).
+fn summarize(scenario: &Scenario, config: &Config, regulator: &Regulator, trajectory: &[Record]) -> Summary {
+    let goal = config.goal;
     let errors = |r: &Record| PoseErrors {
         position: (regulator.regulated_point(&r.pose) - goal.position()).norm(),
         axle: (r.pose.position() - goal.position()).norm(),
         heading: wrap(r.pose.theta - goal.theta),
     };
-    let arrival = scenario.start_time + scenario.config.tau;
+    let arrival = scenario.start_time + config.tau;
     let at_tau = trajectory
         .iter()
         .min_by(|a, b| (a.t - arrival).abs().total_cmp(&(b.t - arrival).abs()))
