@@ -91,13 +91,19 @@ fn goal_change(text: &str) -> Result<GoalChange, String> {
     Ok(GoalChange { t, goal: Pose::new(x, y, theta), tau })
 }
 
-/// Sets `name` (optionally `regulator.`, `plant.` or `sensor.` scoped) in every group that has it.
+/// Adds a push or a goal change, or sets a parameter (`set`).
 fn apply(scenario: &mut Scenario, name: &str, text: &str) -> Result<(), String> {
     match name {
-        "push" => return Ok(scenario.pushes.push(push(text)?)),
-        "goal_change" => return Ok(scenario.goal_changes.push(goal_change(text)?)),
-        _ => {}
+        "push" => scenario.pushes.push(push(text)?),
+        "goal_change" => scenario.goal_changes.push(goal_change(text)?),
+        _ => return set(scenario, name, text),
     }
+    Ok(())
+}
+
+/// Sets the parameter `name` (optionally `regulator.`, `plant.` or `sensor.` scoped) in
+/// every group that has it.
+fn set(scenario: &mut Scenario, name: &str, text: &str) -> Result<(), String> {
     let (scope, bare) = match name.split_once('.') {
         Some((scope @ ("regulator" | "plant" | "sensor"), bare)) => (Some(scope), bare),
         _ => (None, name),

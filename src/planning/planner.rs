@@ -27,6 +27,8 @@ pub struct Plan {
 
 /// Start distance under which the shaped point counts as on its goal (m).
 const ON_GOAL: f64 = 1e-6;
+/// A start mismatch below this (rad) leaves along the heading (`plan_along`).
+const ALONG: f64 = 1e-9;
 /// Costs closer than this tie; ties go to the shorter path.
 const TIE: f64 = 1e-9;
 /// Steps of the nominal motion that checks the limits: the peaks are within 1 % of a
@@ -68,6 +70,9 @@ struct Task {
     /// The motion a replan's reference continues (`Law::Continued`); `None` for a plan
     /// from rest with the chosen time law.
     from: Option<Continuation>,
+    /// Whether the heading-exact planner prefers the candidates that leave along the
+    /// start heading (`plan_along`).
+    along: bool,
 }
 
 impl Task {
@@ -244,8 +249,19 @@ pub fn plan(request: &Request) -> Result<Plan, Error> {
 /// running motion `from` (`Law::Continued`) instead of starting at rest: a new goal
 /// mid-run (`Regulator::retarget`), where the warm start of `replan` has no previous
 /// candidate to start from.
+/// As `plan_along`, it prefers a path that leaves along the heading: the robot is moving
+/// along it.
 pub fn plan_continuing(request: &Request, from: &Continuation) -> Result<Plan, Error> {
-    Task::new(request, Some(*from)).plan()
+    Task { along: true, ..Task::new(request, Some(*from)) }.plan()
+}
+
+/// Plans the request as `plan` does, choosing among the admissible candidates that
+/// leave along the start heading (zero start mismatch, METHOD.md 11.2) when there are
+/// any: a leg from a waypoint (`planning::route`), where the robot stands at rest after
+/// the leg before. A mismatch there would step the reference z_d = p + l T by l times
+/// it, and the commands with it; the first leg, with no commands before it, is `plan`'s.
+pub fn plan_along(request: &Request) -> Result<Plan, Error> {
+    Task { along: true, ..Task::new(request, None) }.plan()
 }
 
 /// Replans mid-run: from the request's start (the measured pose) at its t0 (now), with
@@ -277,7 +293,7 @@ impl Task {
     fn new(request: &Request, from: Option<Continuation>) -> Task {
         let options = &request.options;
         let limited = options.limits.any();
-        Task { request: *request, limited, from }
+        Task { request: *request, limited, from, along: false }
     }
 
     fn plan(&self) -> Result<Plan, Error> {
@@ -308,7 +324,9 @@ impl Task {
 
     /// The plan of the best admissible candidate, or the error that says why none is.
     fn conclude(&self, candidates: Vec<Candidate>) -> Result<Plan, Error> {
-        let (selected, chosen) = select(&candidates)
+        let along = |a: &Assessed| a.mismatch.is_some_and(|m| m < ALONG);
+        let (selected, chosen) = (self.along.then(|| select_where(&candidates, along)).flatten())
+            .or_else(|| select(&candidates))
             .ok_or_else(|| no_candidate(&candidates, self.options().length_factor, self.request.tau))?;
         let reference = self.reference(chosen.curve, chosen.spec.pass);
         Ok(Plan { candidates, selected, chosen, reference })
@@ -318,10 +336,15 @@ impl Task {
 /// The least cost among the admissible candidates, ties to the shorter path, and
 /// among equal curves to the first (the same curve can come from two frames).
 fn select(candidates: &[Candidate]) -> Option<(usize, Assessed)> {
+    select_where(candidates, |_| true)
+}
+
+/// As `select`, among the candidates `keep` keeps.
+fn select_where(candidates: &[Candidate], keep: impl Fn(&Assessed) -> bool) -> Option<(usize, Assessed)> {
     let mut best: Option<(usize, Assessed)> = None;
     for (i, c) in candidates.iter().enumerate() {
         let Candidate::Assessed(a) = c else { continue };
-        if a.verdict != Verdict::Admissible {
+        if a.verdict != Verdict::Admissible || !keep(a) {
             continue;
         }
         let better = match &best {

@@ -11,7 +11,7 @@
 use crate::planning::course::Waypoint;
 use crate::planning::error::{Error, Fault};
 use crate::planning::options::Request;
-use crate::planning::planner::{plan, Plan};
+use crate::planning::planner::{plan, plan_along, Plan};
 
 /// Why a waypoint (numbered from 1 in `waypoints`) cannot start a leg of a run from
 /// `t0` to `arrival` (s), if it cannot.
@@ -56,7 +56,8 @@ pub fn legs(request: &Request, waypoints: &[Waypoint]) -> Vec<Request> {
     requests
 }
 
-/// Plans the route of `request` through `waypoints`: one plan per leg, in order. Without
+/// Plans the route of `request` through `waypoints`: one plan per leg, in order, those
+/// from a waypoint leaving along its heading when they can (`planner::plan_along`). Without
 /// waypoints the one plan of `planner::plan`, with its errors as they are; with them, a
 /// waypoint that cannot start a leg (`check_waypoints`) or a leg no plan fits is the
 /// error, naming it.
@@ -68,5 +69,7 @@ pub fn plan_route(request: &Request, waypoints: &[Waypoint]) -> Result<Vec<Plan>
     let requests = legs(request, waypoints);
     let count = requests.len();
     let leg = |k: usize, error| Error::Leg { leg: k + 1, legs: count, error: Box::new(error) };
-    requests.iter().enumerate().map(|(k, r)| plan(r).map_err(|e| leg(k, e))).collect()
+    // after the first leg the robot stands on a waypoint: leave along its heading
+    let planned = |k: usize, r: &Request| if k == 0 { plan(r) } else { plan_along(r) };
+    requests.iter().enumerate().map(|(k, r)| planned(k, r).map_err(|e| leg(k, e))).collect()
 }

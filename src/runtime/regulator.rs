@@ -12,7 +12,7 @@ use crate::planning::candidate::Assessed;
 use crate::planning::course::Course;
 use crate::planning::error::Error;
 use crate::planning::options::{DirectionMode, Follower, Options, PlannerKind, Request, Target};
-use crate::planning::planner::{plan, plan_continuing, replan, Plan};
+use crate::planning::planner::{plan_along, plan_continuing, replan, Plan};
 use crate::planning::reference::{Reference, Shape};
 use crate::planning::route::plan_route;
 use crate::robot::command::Command;
@@ -482,9 +482,8 @@ impl Regulator {
                 let kept = moving.then(|| plan_continuing(&ahead, &motion).ok()).flatten();
                 kept.map_or_else(|| plan_continuing(&request, &motion), Ok).map_err(changed)?
             }
-            false => {
-                plan(&request).map_err(|e| changed(Error::Leg { leg: last + 1, legs: last + 1, error: e.into() }))?
-            }
+            false => plan_along(&request)
+                .map_err(|e| changed(Error::Leg { leg: last + 1, legs: last + 1, error: e.into() }))?,
         };
         // the leg's duration from its start: the final window's share
         let leg = &mut legs[last];
