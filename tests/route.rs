@@ -220,3 +220,23 @@ fn a_goal_changed_after_the_arrival_is_reached() {
         assert_at_goal(&outcome, &format!("{:?}", gains.kind()));
     }
 }
+
+#[test]
+fn a_refused_goal_change_leaves_the_regulator_as_it_was() {
+    let s = scenario(Gains::PAPER_STC, two());
+    let (mut regulator, plans) = start(&s.config, s.start, 0.0).unwrap();
+    assert_eq!(plans.len(), 3);
+    let before = regulator.clone();
+    let late = Config { tau: 21.0, ..s.config.clone() };
+    let e = regulator.retarget(&late, 5.0, &s.start).unwrap_err().to_string();
+    assert!(e.starts_with("the goal change at t = 5 s: the arrival t0 + tau = 21 s leaves 1.000 s after 20 s"), "{e}");
+    assert_eq!(regulator, before);
+    // the stabiliser steers to the new goal without a plan
+    let mut s = Scenario::default();
+    s.config.controller = ControllerKind::Stabiliser;
+    let (mut regulator, _) = start(&s.config, s.start, 0.0).unwrap();
+    let moved = Config { goal: Pose::new(1.0, 0.0, 0.0), ..s.config.clone() };
+    assert_eq!(regulator.retarget(&moved, 5.0, &s.start), Ok(None));
+    let tracking = regulator.track(5.0, &s.start);
+    assert_eq!(tracking.z_d, moved.goal.position());
+}
