@@ -8,8 +8,12 @@ use posereg::planning::course::Waypoint;
 use posereg::planning::reference::Shape;
 use posereg::planning::route::plan_route;
 use posereg::runtime::sim::{GoalChange, Outcome};
-use posereg::{simulate, start, Config, ControllerKind, Gains, Pose, Replanning, Scenario};
+use posereg::{simulate, start, Config, ControllerKind, Gains, PlannerKind, Pose, Replanning, Scenario};
 use proptest::prelude::*;
+
+/// Both planners: the paper's leaves each leg's final heading to the zero dynamics
+/// (METHOD.md 3), within 0.6 deg here.
+const KINDS: [PlannerKind; 2] = [PlannerKind::HeadingExact, PlannerKind::Paper];
 
 fn waypoint(x: f64, y: f64, theta_deg: f64, t: f64) -> Waypoint {
     Waypoint { pose: Pose::new(x, y, theta_deg.to_radians()), t }
@@ -96,9 +100,11 @@ proptest! {
 
 #[test]
 fn the_closed_loop_reaches_every_waypoint_at_its_time_and_the_goal() {
-    for gains in [Gains::PAPER_PIC, Gains::PAPER_STC] {
-        let outcome = simulate(&scenario(gains, two())).unwrap();
-        let label = format!("{:?}", gains.kind());
+    for (gains, kind) in [Gains::PAPER_PIC, Gains::PAPER_STC].into_iter().flat_map(|g| KINDS.map(|k| (g, k))) {
+        let mut s = scenario(gains, two());
+        s.config.planner.kind = kind;
+        let outcome = simulate(&s).unwrap();
+        let label = format!("{:?}, {kind:?}", gains.kind());
         let directions: Vec<_> = outcome.plan.iter().chain(&outcome.later_legs).map(|p| p.chosen.spec.pass).collect();
         assert_eq!(directions.len(), 3, "{label}");
         assert_ne!(directions[1], directions[2], "{label}: a leg in the other direction");
@@ -107,7 +113,12 @@ fn the_closed_loop_reaches_every_waypoint_at_its_time_and_the_goal() {
         // the commands stay continuous through the stops: at rest on both sides, they
         // change there within twice their largest change from sample to sample in the
         // second before (STC chatters at rest, and where the direction flips its
-        // sqrt|e| term of the error left is seen from the other side: omega = n.nu / (s l))
+        // sqrt|e| term of the error left is seen from the other side: omega = n.nu / (s l)).
+        // Not for the paper's planner: the heading error its legs leave (0.6 deg here)
+        // moves z by 2 l times it where the direction flips, and the commands correct that.
+        if kind == PlannerKind::Paper {
+            continue;
+        }
         let change = |k: usize| {
             let (before, after) = (outcome.trajectory[k - 1].command, outcome.trajectory[k].command);
             (after.v - before.v).abs().max((after.omega - before.omega).abs())

@@ -232,6 +232,21 @@ mod tests {
     }
 
     #[test]
+    fn redirected_state_gives_the_same_commands() {
+        let forward = VirtualPoint { l: 0.1, direction: Direction::Forward };
+        let backward = VirtualPoint { direction: Direction::Backward, ..forward };
+        let s = Sample::new(0.7, Vec2::new(0.02, -0.01), Vec2::new(0.1, 0.0), 0.0, 0.0);
+        let at_rest = Sample { e: Vec2::ZERO, z_d_dot: Vec2::ZERO, ..s };
+        for gains in [Gains::PAPER_PIC, Gains::PAPER_STC] {
+            let mut c = Controller::new(gains);
+            c.advance(&forward, &s, 0.5);
+            let turned = c.redirected(&forward, &backward, &at_rest);
+            let (before, after) = (c.output(&forward, &at_rest), turned.output(&backward, &at_rest));
+            assert!((before.v - after.v).abs() < 1e-15 && (before.omega - after.omega).abs() < 1e-14, "{gains:?}");
+        }
+    }
+
+    #[test]
     fn stc_zero_error_gives_feedforward() {
         let vp = VirtualPoint { l: 0.1, direction: Direction::Backward };
         let s = Sample::new(1.0, Vec2::ZERO, Vec2::new(0.2, -0.1), 0.0, 0.0);
