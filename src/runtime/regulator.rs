@@ -633,7 +633,7 @@ impl Regulator {
         (self.controller.redirected(&self.point, &point, sample), point)
     }
 
-    /// The last leg, which ends on the goal: its leg of the route.
+    /// The route's last leg, which ends on the goal; `None` for the stabiliser.
     fn last_leg(&self) -> Option<&Leg> {
         match &self.guide {
             Guide::Route(legs) => legs.last(),
