@@ -184,6 +184,20 @@ impl Controller {
         }
     }
 
+    /// The controller for the controlled point `to` where it was `from` (a route's next
+    /// leg in the other direction): the integral state's commands at the heading of `s`
+    /// stay the same. PIC's xi is in command units already; STC's q is in the z plane,
+    /// where the same commands move z = p + s l u(theta) differently for each s.
+    pub fn redirected(&self, from: &VirtualPoint, to: &VirtualPoint, s: &Sample) -> Controller {
+        match self.gains {
+            Gains::Stc { .. } => {
+                let held = from.inverse_along(s.axes, self.state);
+                Controller { state: to.velocity(s.theta, held), ..*self }
+            }
+            Gains::Pic { .. } | Gains::Tracker { .. } | Gains::Stabiliser { .. } => *self,
+        }
+    }
+
     /// Forward-Euler update over a step of h seconds with the sample at its start.
     pub fn advance(&mut self, vp: &VirtualPoint, s: &Sample, h: f64) {
         match self.gains {
@@ -214,6 +228,21 @@ mod tests {
             assert_eq!(c.output(&vp, &s), w0);
             c.advance(&vp, &s, 0.01);
             assert_ne!(c.output(&vp, &s), w0);
+        }
+    }
+
+    #[test]
+    fn redirected_state_gives_the_same_commands() {
+        let forward = VirtualPoint { l: 0.1, direction: Direction::Forward };
+        let backward = VirtualPoint { direction: Direction::Backward, ..forward };
+        let s = Sample::new(0.7, Vec2::new(0.02, -0.01), Vec2::new(0.1, 0.0), 0.0, 0.0);
+        let at_rest = Sample { e: Vec2::ZERO, z_d_dot: Vec2::ZERO, ..s };
+        for gains in [Gains::PAPER_PIC, Gains::PAPER_STC] {
+            let mut c = Controller::new(gains);
+            c.advance(&forward, &s, 0.5);
+            let turned = c.redirected(&forward, &backward, &at_rest);
+            let (before, after) = (c.output(&forward, &at_rest), turned.output(&backward, &at_rest));
+            assert!((before.v - after.v).abs() < 1e-15 && (before.omega - after.omega).abs() < 1e-14, "{gains:?}");
         }
     }
 

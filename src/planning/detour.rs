@@ -7,7 +7,7 @@ use crate::planning::course::Obstacle;
 use crate::planning::error::Error;
 use crate::planning::obstacles::{clearance, nearest, segment_clearance, Surroundings, MARGIN};
 use crate::planning::options::{Request, Target};
-use crate::planning::planner::{plan, plan_clear_of, Plan};
+use crate::planning::planner::{plan, plan_along_clear_of, plan_clear_of, Plan};
 use std::f64::consts::TAU;
 
 /// Via positions on the ring around the blocking obstacle: this many, evenly spaced from
@@ -58,8 +58,9 @@ pub fn plan_among(request: &Request, obstacles: &[Obstacle], robot_radius: f64) 
     if let Some(index) = over(&request.goal) {
         return Err(Error::OverGoal { index, obstacle: obstacles[index] });
     }
-    let mut search = Search { among: Surroundings { obstacles, robot_radius }, budget: MAX_LEG_PLANS };
-    let blocker = match plan_clear_of(request, &search.among) {
+    let among = Surroundings { obstacles, robot_radius };
+    let mut search = Search { among, start: request.start, budget: MAX_LEG_PLANS };
+    let blocker = match plan_clear_of(request, &among) {
         Ok(plan) => return Ok(vec![plan]),
         Err(Error::Blocked { index, obstacle }) => (index, obstacle),
         Err(e) => return Err(e),
@@ -121,9 +122,11 @@ impl Best {
     }
 }
 
-/// One via-pose search: the obstacles, and the leg plans it may still make.
+/// One via-pose search: the obstacles, the route's start, and the leg plans it may
+/// still make.
 struct Search<'a> {
     among: Surroundings<'a>,
+    start: Pose,
     budget: usize,
 }
 
@@ -142,7 +145,17 @@ impl Search<'_> {
     /// The direct plan of a leg, while the budget lasts.
     fn leg(&mut self, request: &Request) -> Outcome {
         self.budget = self.budget.checked_sub(1)?;
-        Some(plan_clear_of(request, &self.among))
+        Some(self.plan(request))
+    }
+
+    /// The direct plan of a leg: from a via-pose, where the robot stands at rest after
+    /// the leg before, one that leaves along the heading where a candidate can
+    /// (`planner::plan_along`: a start mismatch there steps z_d by l times it).
+    fn plan(&self, leg: &Request) -> Result<Plan, Error> {
+        match leg.start == self.start {
+            true => plan_clear_of(leg, &self.among),
+            false => plan_along_clear_of(leg, &self.among),
+        }
     }
 
     /// A free route through one via-pose around obstacle `blocker`, or failing that
@@ -251,7 +264,7 @@ impl Search<'_> {
         for (k, (leg, plan)) in route.iter().enumerate() {
             let tau = if k + 1 == route.len() { end - t0 } else { request.tau * plan.chosen.length / total };
             let retimed = Request { t0, tau, ..*leg };
-            match plan_clear_of(&retimed, &self.among) {
+            match self.plan(&retimed) {
                 Ok(plan) => legs.push(plan),
                 Err(_) => return route.into_iter().map(|(_, plan)| plan).collect(),
             }

@@ -1,8 +1,8 @@
 //! Layer 3, planning: the four candidate families (`path`), the reference they become in
 //! time with its time law and nominal peaks (`reference`), the candidates' assessment and
-//! cost (`candidate`), the planner that picks one (`planner`), the obstacle check of the
-//! robot's circle (`obstacles`) and the via-pose search around obstacles (`detour`).
-//! Imports numerics and the robot model.
+//! cost (`candidate`), the planner that picks one (`planner`), the route of legs through
+//! waypoints (`route`), the obstacle check of the robot's circle (`obstacles`) and the
+//! via-pose search around obstacles (`detour`). Imports numerics and the robot model.
 
 pub mod candidate;
 pub mod course;
@@ -13,3 +13,4 @@ pub mod options;
 pub mod path;
 pub mod planner;
 pub mod reference;
+pub mod route;
