@@ -329,3 +329,30 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn the_native_loop_plans_around_the_course_obstacles() {
+    // `simulate` plans the course (`route::plan_course`) and follows its legs; the
+    // 1.2 m obstacle takes a via-pose: the regulator carries its states across the legs
+    let mid = mid_length(&plan(&default_request()).unwrap());
+    for (obstacle, legs, degrees) in [(obstacle(mid.x, mid.y, 0.3), 1, 0.5), (obstacle(1.5, 1.0, 1.2), 2, 1.0)] {
+        for gains in [Gains::PAPER_PIC, Gains::PAPER_STC] {
+            let mut scenario = posereg::Scenario::default();
+            scenario.config.set_gains(gains);
+            scenario.config.course.obstacles = vec![obstacle];
+            scenario.config.course.robot_radius = PIONEER;
+            let outcome = posereg::simulate(&scenario).unwrap();
+            assert_eq!(1 + outcome.later_legs.len(), legs);
+            let least = outcome.trajectory.iter().map(|r| clearance(r.pose.position(), &[obstacle], PIONEER));
+            let least = least.fold(f64::INFINITY, f64::min);
+            let at_tau = outcome.summary.at_tau;
+            println!(
+                "{:?}, {legs} legs: least clearance {least:.4} m, at tau {:.2e} m and {:.4} deg",
+                gains.kind(),
+                at_tau.axle,
+                at_tau.heading.to_degrees()
+            );
+            assert!(least > 0.0 && at_tau.axle < 5e-3 && at_tau.heading.to_degrees().abs() < degrees);
+        }
+    }
+}

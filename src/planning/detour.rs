@@ -7,7 +7,7 @@ use crate::planning::course::Obstacle;
 use crate::planning::error::Error;
 use crate::planning::obstacles::{clearance, nearest, segment_clearance, Surroundings, MARGIN};
 use crate::planning::options::{Request, Target};
-use crate::planning::planner::{plan, plan_along_clear_of, plan_clear_of, Plan};
+use crate::planning::planner::{plan, plan_along, plan_along_clear_of, plan_clear_of, Plan};
 use std::f64::consts::TAU;
 
 /// Via positions on the ring around the blocking obstacle: this many, evenly spaced from
@@ -40,8 +40,36 @@ const MAX_LEG_PLANS: usize = 60;
 /// that is not a circle or over the start or the goal, no free path (naming the
 /// obstacle that blocks the best direct candidate), or the planner's own.
 pub fn plan_among(request: &Request, obstacles: &[Obstacle], robot_radius: f64) -> Result<Vec<Plan>, Error> {
+    let legs = legs_among(request, obstacles, robot_radius, Departure::Start)?;
+    Ok(legs.into_iter().map(|(_, plan)| plan).collect())
+}
+
+/// How the robot leaves a request's start.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Departure {
+    /// From the run's start: its plan is `planner::plan`'s.
+    Start,
+    /// At rest after a leg before (a waypoint): it leaves along its heading where a
+    /// candidate can (`planner::plan_along`).
+    Stop,
+}
+
+/// As `plan_among`, each leg with the pose it ends on (a via-pose, the last the
+/// request's goal), the first leaving as `departure` says (the others from a via-pose
+/// leave along its heading where they can); with no obstacle, `planner::plan` or
+/// `plan_along`.
+pub fn legs_among(
+    request: &Request,
+    obstacles: &[Obstacle],
+    robot_radius: f64,
+    departure: Departure,
+) -> Result<Vec<(Pose, Plan)>, Error> {
     if obstacles.is_empty() {
-        return plan(request).map(|p| vec![p]);
+        let plan = match departure {
+            Departure::Start => plan(request),
+            Departure::Stop => plan_along(request),
+        };
+        return plan.map(|p| vec![(request.goal, p)]);
     }
     if !(robot_radius.is_finite() && robot_radius >= 0.0) {
         return Err(Error::InvalidRobotRadius { radius: robot_radius });
@@ -59,9 +87,9 @@ pub fn plan_among(request: &Request, obstacles: &[Obstacle], robot_radius: f64) 
         return Err(Error::OverGoal { index, obstacle: obstacles[index] });
     }
     let among = Surroundings { obstacles, robot_radius };
-    let mut search = Search { among, start: request.start, budget: MAX_LEG_PLANS };
-    let blocker = match plan_clear_of(request, &among) {
-        Ok(plan) => return Ok(vec![plan]),
+    let mut search = Search { among, start: request.start, departure, budget: MAX_LEG_PLANS };
+    let blocker = match search.plan(request) {
+        Ok(plan) => return Ok(vec![(request.goal, plan)]),
         Err(Error::Blocked { index, obstacle }) => (index, obstacle),
         Err(e) => return Err(e),
     };
@@ -122,11 +150,12 @@ impl Best {
     }
 }
 
-/// One via-pose search: the obstacles, the route's start, and the leg plans it may
-/// still make.
+/// One via-pose search: the obstacles, the route's start and how the robot leaves it,
+/// and the leg plans it may still make.
 struct Search<'a> {
     among: Surroundings<'a>,
     start: Pose,
+    departure: Departure,
     budget: usize,
 }
 
@@ -152,7 +181,7 @@ impl Search<'_> {
     /// the leg before, one that leaves along the heading where a candidate can
     /// (`planner::plan_along`: a start mismatch there steps z_d by l times it).
     fn plan(&self, leg: &Request) -> Result<Plan, Error> {
-        match leg.start == self.start {
+        match leg.start == self.start && self.departure == Departure::Start {
             true => plan_clear_of(leg, &self.among),
             false => plan_along_clear_of(leg, &self.among),
         }
@@ -253,10 +282,10 @@ impl Search<'_> {
         vias.into_iter().map(|(short, _, length, via)| ((short, length), via)).collect()
     }
 
-    /// The route with the time shared out in proportion to the legs' lengths (equal
-    /// mean speeds), each leg replanned for its new time; the route as found when a
-    /// replan fails (a limit that the new time breaks).
-    fn retimed(&mut self, request: &Request, route: Route) -> Vec<Plan> {
+    /// The route's legs with their goals, the time shared out in proportion to the
+    /// legs' lengths (equal mean speeds), each leg replanned for its new time; the route
+    /// as found when a replan fails (a limit that the new time breaks).
+    fn retimed(&mut self, request: &Request, route: Route) -> Vec<(Pose, Plan)> {
         let total = length(&route);
         let end = request.t0 + request.tau;
         let mut t0 = request.t0;
@@ -265,8 +294,8 @@ impl Search<'_> {
             let tau = if k + 1 == route.len() { end - t0 } else { request.tau * plan.chosen.length / total };
             let retimed = Request { t0, tau, ..*leg };
             match self.plan(&retimed) {
-                Ok(plan) => legs.push(plan),
-                Err(_) => return route.into_iter().map(|(_, plan)| plan).collect(),
+                Ok(plan) => legs.push((leg.goal, plan)),
+                Err(_) => return route.into_iter().map(|(leg, plan)| (leg.goal, plan)).collect(),
             }
             t0 += tau;
         }

@@ -8,7 +8,9 @@
 //! zero acceleration too), so the commands stay continuous, and each leg may take the
 //! motion direction its planner picks.
 
-use crate::planning::course::Waypoint;
+use crate::numerics::geometry::Pose;
+use crate::planning::course::{Course, Waypoint};
+use crate::planning::detour::{legs_among, Departure};
 use crate::planning::error::{Error, Fault};
 use crate::planning::options::Request;
 use crate::planning::planner::{plan, plan_along, Plan};
@@ -72,4 +74,31 @@ pub fn plan_route(request: &Request, waypoints: &[Waypoint]) -> Result<Vec<Plan>
     // after the first leg the robot stands on a waypoint: leave along its heading
     let planned = |k: usize, r: &Request| if k == 0 { plan(r) } else { plan_along(r) };
     requests.iter().enumerate().map(|(k, r)| planned(k, r).map_err(|e| leg(k, e))).collect()
+}
+
+/// Plans the route of `request` through `course`: its waypoints' legs (`plan_route`),
+/// each planned among the course's obstacles (`detour::legs_among`), which may split a
+/// leg at via-poses; every leg with the pose it ends on (a waypoint, a via-pose, the
+/// goal). Without obstacles, `plan_route` itself; with them, a leg that fails is named
+/// as `plan_route` names it.
+pub fn plan_course(request: &Request, course: &Course) -> Result<Vec<(Pose, Plan)>, Error> {
+    let Course { waypoints, obstacles, robot_radius } = course;
+    if obstacles.is_empty() {
+        let plans = plan_route(request, waypoints)?;
+        let goals = waypoints.iter().map(|w| w.pose).chain([request.goal]);
+        return Ok(goals.zip(plans).collect());
+    }
+    if waypoints.is_empty() {
+        return legs_among(request, obstacles, *robot_radius, Departure::Start);
+    }
+    check_waypoints(waypoints, request.t0, request.t0 + request.tau)?;
+    let requests = legs(request, waypoints);
+    let count = requests.len();
+    let mut planned = Vec::with_capacity(count);
+    for (k, r) in requests.iter().enumerate() {
+        let departure = if k == 0 { Departure::Start } else { Departure::Stop };
+        let leg = legs_among(r, obstacles, *robot_radius, departure);
+        planned.extend(leg.map_err(|e| Error::Leg { leg: k + 1, legs: count, error: Box::new(e) })?);
+    }
+    Ok(planned)
 }

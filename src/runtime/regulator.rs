@@ -15,7 +15,7 @@ use crate::planning::obstacles::Surroundings;
 use crate::planning::options::{DirectionMode, Follower, Options, PlannerKind, Request, Target};
 use crate::planning::planner::{plan_along, plan_continuing, replan_clear_of, Plan};
 use crate::planning::reference::{Reference, Shape};
-use crate::planning::route::plan_route;
+use crate::planning::route::plan_course;
 use crate::robot::command::Command;
 use crate::robot::limits::{Limited, Limits};
 use crate::robot::virtual_point::VirtualPoint;
@@ -299,27 +299,29 @@ impl Regulator {
     /// The regulator for `plan`, which `planner::plan` made with the same `config`; the
     /// stabiliser ignores it (`Regulator::start` makes none for it).
     pub fn new(config: &Config, plan: &Plan) -> Regulator {
-        Regulator::build(config, std::slice::from_ref(plan), plan.reference.t0)
+        Regulator::build(config, std::slice::from_ref(plan), &[config.goal], plan.reference.t0)
     }
 
     /// Plans from `start` at `t0` when the controller follows a path, through the
-    /// waypoints of `config.course` (`planning::route`), and builds the regulator; the
-    /// plans of the legs (none for the stabiliser, one without waypoints). The values are
-    /// taken as they are: `parameters::start` checks them first.
+    /// waypoints of `config.course` and around its obstacles (`planning::route::plan_course`),
+    /// and builds the regulator; the plans of the legs (none for the stabiliser, one
+    /// without waypoints and via-poses). The values are taken as they are:
+    /// `parameters::start` checks them first.
     pub fn start(config: &Config, start: Pose, t0: f64) -> Result<(Regulator, Vec<Plan>), Error> {
         if !config.controller.plans() {
-            return Ok((Regulator::build(config, &[], t0), Vec::new()));
+            return Ok((Regulator::build(config, &[], &[], t0), Vec::new()));
         }
-        let plans = plan_route(&config.request(start, t0), &config.course.waypoints)?;
-        Ok((Regulator::build(config, &plans, t0), plans))
+        let (goals, plans): (Vec<Pose>, Vec<Plan>) =
+            plan_course(&config.request(start, t0), &config.course)?.into_iter().unzip();
+        Ok((Regulator::build(config, &plans, &goals, t0), plans))
     }
 
     /// The regulator following `plans`, the legs of a route to the goal through the
-    /// waypoints of `config.course` (the last, or the only one, ends on the goal).
-    fn build(config: &Config, plans: &[Plan], t0: f64) -> Regulator {
+    /// waypoints of `config.course` and via-poses around its obstacles, each ending on
+    /// its pose of `goals` (the last, or the only one, on the goal).
+    fn build(config: &Config, plans: &[Plan], goals: &[Pose], t0: f64) -> Regulator {
         let plans = if config.controller.plans() { plans } else { &[] };
-        let goal = |k: usize| if k + 1 == plans.len() { config.goal } else { config.course.waypoints[k].pose };
-        let legs = plans.iter().enumerate().map(|(k, p)| Leg::of(p, goal(k), p.reference.tau)).collect();
+        let legs = plans.iter().zip(goals).map(|(p, &goal)| Leg::of(p, goal, p.reference.tau)).collect();
         let first = plans.first();
         Regulator {
             guide: if plans.is_empty() { Guide::Goal(config.goal) } else { Guide::Route(legs) },
