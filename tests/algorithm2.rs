@@ -12,7 +12,7 @@ use posereg::numerics::geometry::{wrap, Pose};
 use posereg::planning::candidate::Verdict;
 use posereg::planning::options::{point_goal, Target};
 use posereg::planning::path::Curve;
-use posereg::planning::reference::{Reference, Shape, TimeLaw};
+use posereg::planning::reference::{Polynomial, Reference, Shape};
 use posereg::robot::virtual_point::VirtualPoint;
 use posereg::{plan, Candidate, Config, PlannerKind};
 use proptest::prelude::*;
@@ -48,7 +48,7 @@ fn check(start: Pose, theta_f: f64, target: Target) -> Result<(usize, usize, f64
             direction: pass,
             t0: 0.0,
             tau: 30.0,
-            law: TimeLaw::Quintic.into(),
+            law: Polynomial::Quintic.into(),
         };
         let theta_end = reference.nominal(&VirtualPoint { l: L, direction: pass }, start.theta, 4000, |_, _, _| {});
         let off = wrap(theta_end - theta_f).to_degrees();

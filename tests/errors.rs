@@ -33,7 +33,8 @@ fn each_bad_parameter_is_named() {
     };
     assert_invalid(with(&|s| s.config.l = 0.0), Parameter::L, 0.0);
     assert_invalid(with(&|s| s.config.l = -0.1), Parameter::L, -0.1);
-    assert_invalid(with(&|s| s.config.tau = 0.0), Parameter::Tau, 0.0);
+    assert_invalid(with(&|s| s.config.tau = 1e-4), Parameter::Tau, 1e-4);
+    assert_invalid(with(&|s| s.config.tau = -1.0), Parameter::Tau, -1.0);
     assert_invalid(with(&|s| s.config.tau = f64::INFINITY), Parameter::Tau, f64::INFINITY);
     assert_invalid(with(&|s| s.config.set_gains(Gains::Pic { kp: -1.0, ki: 1.5 })), Parameter::Kp, -1.0);
     assert_invalid(with(&|s| s.config.set_gains(Gains::Pic { kp: 1.5, ki: f64::NAN })), Parameter::Ki, f64::NAN);

@@ -38,7 +38,7 @@ fn the_peaks_are_resolved() {
                     PlannerKind::Paper => Shape::ControlledPoint,
                     PlannerKind::HeadingExact => Shape::Axle { l: config.l },
                 };
-                let r = Reference { curve: c.curve, shape, ..p.reference };
+                let r = Reference { curve: c.curve, shape, ..p.reference.clone() };
                 let vp = VirtualPoint { l: config.l, direction: c.spec.pass };
                 let (coarse, fine) = (
                     r.peaks(&vp, start.theta, NOMINAL_STEPS, &config.wheels),

@@ -3,9 +3,11 @@
 //! refuses before planning or running anything.
 
 use crate::numerics::geometry::Pose;
-use crate::parameters::error::Error;
+use crate::parameters::error::{Conflict, Error};
 use crate::parameters::table::{Access, Kind, Param, Parameter, MEASURED_POSE, PLANT, PUSH, REGULATOR, RUN, SENSOR};
+use crate::planning::options::PlannerKind;
 use crate::planning::planner::{self, Plan};
+use crate::planning::reference::TimeLaw;
 use crate::runtime::regulator::{Config, Regulator};
 use crate::runtime::sim::{self, Outcome, Scenario};
 
@@ -84,11 +86,31 @@ pub fn validate<S>(table: &[Param<S>], s: &S) -> Result<(), Error> {
 fn validate_start(config: &Config, start: &Pose, t0: f64) -> Result<(), Error> {
     validate(MEASURED_POSE, start)?;
     validate(REGULATOR, config)?;
+    check_time_law(config).map_err(Error::TimeLaw)?;
     Parameter::StartTime.check(t0).map(|_| ())
 }
 
+/// Whether the time law can run with tau, the planner and the limits: tau = 0 only with
+/// the shaped law, which needs a limit that bounds the speed along every path (omega and
+/// its rate leave a straight one free) and shapes axle paths only (the paper's planner
+/// shapes the controlled point's for PIC and STC).
+pub fn check_time_law(config: &Config) -> Result<(), Conflict> {
+    let (options, shaped) = (&config.planner, config.planner.time_law == TimeLaw::Shaped);
+    let limits = &options.limits;
+    let bounded = [limits.v_max, limits.a_max, limits.wheel_speed_max].iter().any(|&x| x > 0.0);
+    if config.tau == 0.0 && !shaped {
+        Err(Conflict::EarliestUnshaped)
+    } else if shaped && !bounded {
+        Err(Conflict::ShapedUnbounded)
+    } else if shaped && options.kind == PlannerKind::Paper && config.controller.steers_virtual_point() {
+        Err(Conflict::ShapedControlledPoint)
+    } else {
+        Ok(())
+    }
+}
+
 /// Plans from `start` at time `t0` to `config.goal`, arriving `config.tau` seconds after
-/// `t0`, once every value is checked.
+/// `t0` (with tau = 0 as early as the limits allow), once every value is checked.
 pub fn plan(start: Pose, config: &Config, t0: f64) -> Result<Plan, Error> {
     validate_start(config, &start, t0)?;
     Ok(planner::plan(&config.request(start, t0))?)

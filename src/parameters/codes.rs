@@ -69,7 +69,7 @@ enumeration!(ControllerKind {
 });
 enumeration!(DirectionMode { Auto = 0 "Algorithm 2 picks", Forward = 1 "forward only", Backward = 2 "backward only" });
 enumeration!(Target { VirtualPoint = 0 "virtual point on the goal (paper)", Axle = 1 "axle centre on the goal" });
-enumeration!(TimeLaw { Quintic = 0 "quintic", Linear = 1 "linear" });
+enumeration!(TimeLaw { Quintic = 0 "quintic", Linear = 1 "linear", Shaped = 2 "shaped by the limits (fastest within them, stretched to tau)" });
 enumeration!(PlannerKind { Paper = 0 "the paper's Algorithm 1", HeadingExact = 1 "heading-exact (METHOD.md 11)" });
 enumeration!(Family { Qy = 1 "Q_y", Qx = 2 "Q_x", Cy = 3 "C_y", Cx = 4 "C_x" });
 enumeration!(Identification { Off = 0 "off", On = 1 "on (the turning point and the omega gain)" });

@@ -20,8 +20,41 @@ pub enum Error {
     NotANumber { parameter: Parameter, text: String },
     /// The run's stop time is not after its start time.
     EmptyRun { start_time: f64, stop_time: f64 },
+    /// Values the time law cannot run with.
+    TimeLaw(Conflict),
     /// No plan could be made.
     Plan(PlanError),
+}
+
+/// A combination of tau, time_law, the planner and the limits that makes no plan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Conflict {
+    /// tau = 0 (as early as the limits allow) with a time law other than the shaped one.
+    EarliestUnshaped,
+    /// The shaped law without a limit on the speed along the path.
+    ShapedUnbounded,
+    /// The shaped law for the paper's planner's paths of the controlled point.
+    ShapedControlledPoint,
+}
+
+impl fmt::Display for Conflict {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Conflict::EarliestUnshaped => {
+                "tau = 0 (arrive as early as the limits allow) needs time_law = 2 (shaped by the limits): the \
+                 quintic and linear laws take the arrival time as given; set tau > 0 or time_law = 2"
+            }
+            Conflict::ShapedUnbounded => {
+                "time_law = 2 (shaped by the limits) needs a limit on the speed along the path: v_max, a_max or \
+                 wheel_speed_max (omega_max and alpha_max do not bound a straight path), and so does tau = 0"
+            }
+            Conflict::ShapedControlledPoint => {
+                "time_law = 2 (shaped by the limits) shapes the motion of the axle along its path; the paper's \
+                 planner (planner = 0) plans the path of the controlled point, whose v and omega follow from the \
+                 heading's zero dynamics: use planner = 1, the tracker (controller = 3) or time_law 0 or 1"
+            }
+        })
+    }
 }
 
 impl From<PlanError> for Error {
@@ -55,6 +88,7 @@ impl fmt::Display for Error {
             Error::EmptyRun { start_time, stop_time } => {
                 write!(f, "the stop time {stop_time} s must be after the start time {start_time} s")
             }
+            Error::TimeLaw(ref conflict) => write!(f, "{conflict}"),
             Error::Plan(ref e) => write!(f, "{e}"),
         }
     }

@@ -10,13 +10,16 @@ pub struct Rule {
     pub max: f64,
     pub min_open: bool,
     pub max_open: bool,
+    /// 0 is admitted too, below the interval (a value that means "choose for me"); the
+    /// model description's min is then 0.
+    pub or_zero: bool,
 }
 
 pub const DEG: f64 = std::f64::consts::PI / 180.0;
 
 impl Rule {
     const fn closed(min: f64, max: f64) -> Rule {
-        Rule { min, max, min_open: false, max_open: false }
+        Rule { min, max, min_open: false, max_open: false, or_zero: false }
     }
     /// Positions and goals (m): 1000 km either way.
     pub const POSITION: Rule = Rule::closed(-1e6, 1e6);
@@ -25,11 +28,11 @@ impl Rule {
     pub const GAIN: Rule = Rule::closed(0.0, 1e4);
     /// l (m).
     pub const OFFSET: Rule = Rule::closed(1e-4, 1e2);
-    /// tau (s).
-    pub const ARRIVAL: Rule = Rule::closed(1e-3, 1e7);
+    /// tau (s); 0: as early as the limits allow (`check`: the shaped time law only).
+    pub const ARRIVAL: Rule = Rule { or_zero: true, ..Rule::closed(1e-3, 1e7) };
     /// The cubics' start-angle step: at most 2 + 2 x 92 candidates a frame and pass.
     pub const PHI_STEP: Rule = Rule::closed(2.0 * DEG, 90.0 * DEG);
-    pub const FRACTION: Rule = Rule { min: 0.0, max: 1.0, min_open: true, max_open: true };
+    pub const FRACTION: Rule = Rule { min: 0.0, max: 1.0, min_open: true, max_open: true, or_zero: false };
     pub const LENGTH_FACTOR: Rule = Rule::closed(1.0, 1e3);
     /// A speed limit; 0 means none.
     pub const LIMIT: Rule = Rule::closed(0.0, 1e6);
@@ -58,7 +61,7 @@ impl Rule {
     /// A sensor's heading bias (rad).
     pub const ANGLE_BIAS: Rule = Rule::closed(-180.0 * DEG, 180.0 * DEG);
     /// A probability of missing a sample: 1 would never deliver one.
-    pub const PROBABILITY: Rule = Rule { min: 0.0, max: 1.0, min_open: false, max_open: true };
+    pub const PROBABILITY: Rule = Rule { min: 0.0, max: 1.0, min_open: false, max_open: true, or_zero: false };
     /// The time between replans (s); 0 means never.
     pub const REPLAN_PERIOD: Rule = Rule::closed(0.0, 1e7);
     /// A tracking error that triggers a replan (m); 0 means never.
@@ -66,21 +69,28 @@ impl Rule {
     /// A time of the run (s).
     pub const TIME: Rule = Rule::closed(-1e9, 1e9);
     pub const DURATION: Rule = Rule::closed(0.0, 1e9);
-    pub const STEP: Rule = Rule { min: 0.0, max: 1e6, min_open: true, max_open: false };
+    pub const STEP: Rule = Rule { min: 0.0, max: 1e6, min_open: true, max_open: false, or_zero: false };
 
     pub fn admits(self, value: f64) -> bool {
         let above = if self.min_open { value > self.min } else { value >= self.min };
         let below = if self.max_open { value < self.max } else { value <= self.max };
-        above && below // false for NaN
+        (above && below) || (self.or_zero && value == 0.0) // false for NaN
     }
 
     /// The closed interval the model description advertises (min, max).
     pub fn bounds(self) -> (Option<f64>, Option<f64>) {
-        (Some(self.min), Some(self.max))
+        (Some(if self.or_zero { 0.0 } else { self.min }), Some(self.max))
     }
 
+    /// Whether the rule says more than the model description's min and max can.
     pub fn has_open_bound(self) -> bool {
-        self.min_open || self.max_open
+        self.min_open || self.max_open || self.or_zero
+    }
+
+    /// "a number in [0.0001, 100] m" (or "0 or a number in ..."): what the rule admits.
+    pub fn admitted(self, unit: &str, display_unit: Option<&str>) -> String {
+        let zero = if self.or_zero { "0 or " } else { "" };
+        format!("{zero}a number in {}", self.interval(unit, display_unit))
     }
 
     /// "[0.0001, 100] m", in the display unit where there is one.

@@ -155,7 +155,8 @@ parameters! {
         KAlpha "k_alpha": real("1/s", GAIN) = gains.k_alpha, "Stabiliser gain k on alpha (Aicardi)";
         HTheta "h_theta": real("1", GAIN) = gains.h_theta, "Stabiliser weight h of the goal-heading error (Aicardi)";
         L "l": real("m", OFFSET) = l, "Distance of the virtual point from the axle";
-        Tau "tau": real("s", ARRIVAL) = tau, "Arrival time after the start time";
+        Tau "tau": real("s", ARRIVAL) = tau,
+            "Arrival time after the start time, 0 = as early as the limits allow (time_law 2)";
         XGoal "x_goal": real("m", POSITION) = goal.x, "Goal x";
         YGoal "y_goal": real("m", POSITION) = goal.y, "Goal y";
         ThetaGoal "theta_goal": real("rad", ANGLE, "deg") = goal.theta, "Goal heading";
@@ -273,7 +274,10 @@ impl Parameter {
         let meaning = self.meaning();
         let range = match self.kind() {
             Kind::Choice { choices } => Some(describe(choices)),
-            Kind::Real { unit, display_unit, rule } => rule.has_open_bound().then(|| rule.interval(unit, display_unit)),
+            Kind::Real { unit, display_unit, rule } => rule.has_open_bound().then(|| match rule.or_zero {
+                true => format!("0 or {}", rule.interval(unit, display_unit)),
+                false => rule.interval(unit, display_unit),
+            }),
             Kind::Integer { .. } => None,
         };
         match (meaning.is_empty(), range) {
@@ -295,7 +299,7 @@ impl Parameter {
     /// What an admitted value is, for error messages: "a number in [0.0001, 100] m".
     pub fn admitted(self) -> String {
         match self.kind() {
-            Kind::Real { unit, display_unit, rule } => format!("a number in {}", rule.interval(unit, display_unit)),
+            Kind::Real { unit, display_unit, rule } => rule.admitted(unit, display_unit),
             Kind::Choice { choices } => format!("one of {}", describe(choices)),
             Kind::Integer { min, max } => format!("an integer in [{min}, {max}]"),
         }
@@ -312,7 +316,11 @@ mod tests {
             Parameter::Controller.description(),
             "Controller: 1 PIC, 2 STC, 3 Kanayama tracker (baseline), 4 Aicardi stabiliser (baseline)"
         );
-        assert_eq!(Parameter::TimeLaw.description(), "Time law of the reference: 0 quintic, 1 linear");
+        assert_eq!(
+            Parameter::TimeLaw.description(),
+            "Time law of the reference: 0 quintic, 1 linear, 2 shaped by the limits (fastest within them, \
+             stretched to tau)"
+        );
         assert_eq!(Parameter::Theta.admitted(), "a number in [-1e6, 1e6] deg");
         assert_eq!(Parameter::L.description(), "Distance of the virtual point from the axle");
         assert_eq!(

@@ -1,5 +1,6 @@
 //! Layer 3, planning: the four candidate families (`path`), the reference they become in
-//! time with its time law and nominal peaks (`reference`), the candidates' assessment and
+//! time with its time law and nominal peaks (`reference`; the law shaped by the limits in
+//! `profile`), the candidates' assessment and
 //! cost (`candidate`), and the planner that picks one (`planner`). Imports numerics and
 //! the robot model.
 
@@ -9,4 +10,5 @@ pub mod error;
 pub mod options;
 pub mod path;
 pub mod planner;
+pub mod profile;
 pub mod reference;

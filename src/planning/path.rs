@@ -162,6 +162,13 @@ impl Curve {
         self.free.join(0.0, self.f0 * self.f0 * bend).turned(self.turn)
     }
 
+    /// d^3P/dsigma^3, the same at every sigma: the dependent coordinate is a cubic in
+    /// F, D''' = 6 c3.
+    pub fn third_derivative(&self) -> Vec2 {
+        let f0 = self.f0;
+        self.free.join(0.0, -f0 * f0 * f0 * 6.0 * self.c[2]).turned(self.turn)
+    }
+
     /// Signed curvature (1/m), positive turning left along the direction of travel.
     pub fn curvature(&self, sigma: f64) -> f64 {
         let d = self.derivative(sigma);

@@ -8,7 +8,8 @@ use crate::planning::candidate::{heading_exact_cost, Assessed, Candidate, Spec, 
 use crate::planning::error::Error;
 use crate::planning::options::{point_goal, DirectionMode, Follower, Options, PlannerKind, Request, PLAN_SHARE};
 use crate::planning::path::{Curve, Family};
-use crate::planning::reference::{Continuation, Law, Reference, Shape};
+use crate::planning::profile::Profile;
+use crate::planning::reference::{Continuation, Law, Reference, Shape, TimeLaw};
 use crate::robot::command::limit;
 use crate::robot::limits::Bound;
 use crate::robot::virtual_point::VirtualPoint;
@@ -45,6 +46,17 @@ const FRAME_STEP: f64 = PI / 12.0;
 /// 11.2: those are in the hundreds; up to some tens the exact solution is still
 /// followed, and at starts 0.3 m away only such tight paths leave along the heading).
 pub const NEAR_CUSP: f64 = 30.0;
+
+/// The arrival time a plan with tau = 0 takes is its profile's T_opt rounded up to a
+/// multiple of this (s), the least tau the parameters admit: the planned tau is then an
+/// admissible tau, which planned again chooses the same candidate (it was the least
+/// cost among more), and its reference is the same.
+pub const ARRIVAL_STEP: f64 = 1e-3;
+
+/// The tau of a plan with tau = 0 whose profile takes `duration` (s).
+fn earliest(duration: f64) -> f64 {
+    ((duration / ARRIVAL_STEP).ceil() * ARRIVAL_STEP).max(duration)
+}
 
 /// The cubics' start-angle grid: 0, delta, 2 delta, ... up to pi.
 fn phi_grid(step: f64) -> impl Iterator<Item = f64> {
@@ -90,11 +102,21 @@ impl Task {
             (PlannerKind::HeadingExact, true) => (goal.position(), Shape::Axle { l }),
         };
         let (t0, tau) = (self.request.t0, self.request.tau);
-        let law = match &self.from {
-            None => Law::Fresh(options.time_law),
-            Some(from) => Law::continuing(from, &curve, tau),
+        let (law, tau) = match (&self.from, options.time_law.polynomial()) {
+            (Some(from), _) => (Law::continuing(from, &curve, tau), tau),
+            (None, Some(law)) => (Law::Fresh(law), tau),
+            (None, None) => {
+                let profile = self.profile(&curve);
+                let tau = if tau == 0.0 { earliest(profile.duration) } else { tau };
+                (Law::Shaped(Box::new(profile)), tau)
+            }
         };
         Reference { curve, goal, shape, direction: pass, t0, tau, law }
+    }
+
+    /// The time-optimal profile of the axle path `curve` within PLAN_SHARE of the limits.
+    fn profile(&self, curve: &Curve) -> Profile {
+        Profile::new(curve, &self.options().limits, &self.request.wheels, PLAN_SHARE)
     }
 
     /// Evaluates one candidate whose shaped point starts at `rel` from its goal.
@@ -139,9 +161,21 @@ impl Task {
     /// Admissible, or over the limits with the shortest tau that fits and the limit
     /// that sets it: the speed peaks scale with 1 / tau, the rate peaks with 1 / tau^2
     /// (so a rate over its share by `ratio` fits at tau sqrt(ratio)).
+    ///
+    /// With the shaped law (a plan from rest) the profile's duration T_opt is the
+    /// shortest tau, which tau = 0 takes: the profile stretched to any longer tau stays
+    /// within the limits (`profile`), so no peaks are computed.
     fn limits(&self, curve: Curve, pass: Direction) -> Verdict {
         if !self.limited {
             return Verdict::Admissible;
+        }
+        if self.from.is_none() && self.options().time_law == TimeLaw::Shaped {
+            let Profile { duration, bound, .. } = self.profile(&curve);
+            let tau = self.request.tau;
+            return match tau == 0.0 || duration <= tau {
+                true => Verdict::Admissible,
+                false => Verdict::OverLimits { minimum_tau: duration, bound },
+            };
         }
         let limits = self.options().limits;
         let vp = VirtualPoint { l: self.request.l, direction: pass };

@@ -8,12 +8,14 @@ use crate::numerics::geometry::{Direction, Vec2};
 use crate::numerics::ode::rk4_from;
 use crate::numerics::peak::peak;
 use crate::planning::path::Curve;
+use crate::planning::profile::Profile;
 use crate::robot::command::Command;
 use crate::robot::virtual_point::VirtualPoint;
 use crate::robot::wheels::Wheels;
 use serde::{Deserialize, Serialize};
 
-/// How the path parameter sigma advances with normalised time r = (t - t0)/tau.
+/// How the path parameter sigma advances with normalised time r = (t - t0)/tau: the
+/// planner's option.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum TimeLaw {
     /// s(r) = 10 r^3 - 15 r^4 + 6 r^5: rest to rest, zero acceleration at both ends.
@@ -21,17 +23,38 @@ pub enum TimeLaw {
     Quintic,
     /// s(r) = r.
     Linear,
+    /// The time-optimal motion within the limits, stretched to tau (`profile`): for the
+    /// axle paths of the heading-exact planner and of the tracker's reference robot.
+    Shaped,
 }
 
 impl TimeLaw {
+    /// The law's closed form, `None` for the shaped law, which depends on the path.
+    pub fn polynomial(self) -> Option<Polynomial> {
+        match self {
+            TimeLaw::Quintic => Some(Polynomial::Quintic),
+            TimeLaw::Linear => Some(Polynomial::Linear),
+            TimeLaw::Shaped => None,
+        }
+    }
+}
+
+/// The time laws in closed form, the same for every path.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Polynomial {
+    Quintic,
+    Linear,
+}
+
+impl Polynomial {
     /// (s(r), s'(r)) for r in [0, 1].
     pub fn eval(self, r: f64) -> (f64, f64) {
         match self {
-            TimeLaw::Quintic => {
+            Polynomial::Quintic => {
                 let r2 = r * r;
                 (r2 * r * (10.0 + r * (-15.0 + 6.0 * r)), 30.0 * r2 * (1.0 - r) * (1.0 - r))
             }
-            TimeLaw::Linear => (r, 1.0),
+            Polynomial::Linear => (r, 1.0),
         }
     }
 }
@@ -62,11 +85,15 @@ pub struct Continuation {
 /// the old law exactly, however often it is replanned: the old law's remainder is the
 /// quintic of the same six conditions.
 ///
+/// `Shaped` is the time-optimal profile of the path from rest (`profile`), stretched to
+/// tau; a replan continues it with `Continued` as any other.
+///
 /// Serialized tagged: the FMU state's format (postcard) is not self-describing.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Law {
-    Fresh(TimeLaw),
+    Fresh(Polynomial),
     Continued { beta: f64, gamma: f64 },
+    Shaped(Box<Profile>),
 }
 
 /// The largest start rate a = s'(0) of `Law::Continued`'s quartic fallback (gamma = 0),
@@ -93,8 +120,8 @@ impl Law {
 
     /// Whether s'(r) >= 0 on [0, 1]; for `Continued` s'(r) = (1 - r)^2 h(r) with the
     /// quadratic h(r) = (3 - beta) + (4 beta - 2 gamma) r + 5 gamma r^2.
-    fn is_monotone(self) -> bool {
-        let Law::Continued { beta, gamma } = self else { return true };
+    fn is_monotone(&self) -> bool {
+        let Law::Continued { beta, gamma } = *self else { return true };
         let (h0, h1, h2) = (3.0 - beta, 4.0 * beta - 2.0 * gamma, 5.0 * gamma);
         let h = |r: f64| h0 + r * (h1 + r * h2);
         let vertex = -h1 / (2.0 * h2);
@@ -102,9 +129,10 @@ impl Law {
     }
 
     /// (s(r), s'(r)) for r in [0, 1].
-    pub fn eval(self, r: f64) -> (f64, f64) {
-        match self {
+    pub fn eval(&self, r: f64) -> (f64, f64) {
+        match *self {
             Law::Fresh(law) => law.eval(r),
+            Law::Shaped(ref profile) => profile.eval(r),
             Law::Continued { beta, gamma } => {
                 let q = 1.0 - r;
                 let h = (3.0 - beta) + r * ((4.0 * beta - 2.0 * gamma) + r * 5.0 * gamma);
@@ -114,10 +142,11 @@ impl Law {
     }
 
     /// s''(r) for r in [0, 1].
-    pub fn acceleration(self, r: f64) -> f64 {
-        match self {
-            Law::Fresh(TimeLaw::Quintic) => 60.0 * r * (1.0 - r) * (1.0 - 2.0 * r),
-            Law::Fresh(TimeLaw::Linear) => 0.0,
+    pub fn acceleration(&self, r: f64) -> f64 {
+        match *self {
+            Law::Fresh(Polynomial::Quintic) => 60.0 * r * (1.0 - r) * (1.0 - 2.0 * r),
+            Law::Fresh(Polynomial::Linear) => 0.0,
+            Law::Shaped(ref profile) => profile.acceleration(r),
             Law::Continued { beta, gamma } => {
                 let q = 1.0 - r;
                 let (h1, h2) = (4.0 * beta - 2.0 * gamma, 5.0 * gamma);
@@ -126,10 +155,15 @@ impl Law {
             }
         }
     }
+
+    /// Whether the law starts at rest at t0 (a plan's), rather than continuing a motion.
+    fn starts_at_rest(&self) -> bool {
+        !matches!(self, Law::Continued { .. })
+    }
 }
 
-impl From<TimeLaw> for Law {
-    fn from(law: TimeLaw) -> Law {
+impl From<Polynomial> for Law {
+    fn from(law: Polynomial) -> Law {
         Law::Fresh(law)
     }
 }
@@ -159,7 +193,7 @@ pub struct Peaks {
 }
 
 /// A planned path run in time.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Reference {
     pub curve: Curve,
     /// The shaped point's goal, origin of the curve's coordinates: z_f, or the goal
@@ -197,7 +231,7 @@ impl Reference {
     fn moving(&self, t: f64) -> Option<f64> {
         let r = (t - self.t0) / self.tau;
         match r {
-            _ if r <= 0.0 && matches!(self.law, Law::Fresh(_)) => None,
+            _ if r <= 0.0 && self.law.starts_at_rest() => None,
             _ if r >= 1.0 => None,
             _ => Some(r.max(0.0)),
         }
@@ -327,10 +361,10 @@ mod tests {
 
     #[test]
     fn quintic_is_rest_to_rest() {
-        assert_eq!(TimeLaw::Quintic.eval(0.0), (0.0, 0.0));
-        let (s, ds) = TimeLaw::Quintic.eval(1.0);
+        assert_eq!(Polynomial::Quintic.eval(0.0), (0.0, 0.0));
+        let (s, ds) = Polynomial::Quintic.eval(1.0);
         assert!((s - 1.0).abs() < 1e-15 && ds.abs() < 1e-15);
-        let (s, ds) = TimeLaw::Quintic.eval(0.5);
+        let (s, ds) = Polynomial::Quintic.eval(0.5);
         assert!((s - 0.5).abs() < 1e-15 && (ds - 1.875).abs() < 1e-15);
     }
 
@@ -351,7 +385,7 @@ mod tests {
             }
         }
         for r in [0.2, 0.5, 0.8] {
-            let quintic = Law::Fresh(TimeLaw::Quintic);
+            let quintic = Law::Fresh(Polynomial::Quintic);
             assert!((fd(&|r| quintic.eval(r).1, r) - quintic.acceleration(r)).abs() < 1e-6);
         }
         assert!(!Law::Continued { beta: 3.0 - 5.0, gamma: 0.0 }.is_monotone());
@@ -370,7 +404,7 @@ mod tests {
             tau,
             law,
         };
-        let before = reference(old, 0.0, 30.0, Law::Fresh(TimeLaw::Quintic));
+        let before = reference(old, 0.0, 30.0, Law::Fresh(Polynomial::Quintic));
         let t = 12.0;
         let (sigma0, _) = before.progress(t);
         let start = old.point(sigma0);
@@ -387,7 +421,9 @@ mod tests {
     #[test]
     fn derivative_matches_difference_quotient() {
         let curve = Curve::new(crate::planning::path::Family::Cy, Vec2::new(3.0, 2.0), 0.5, 0.3, 0.4).unwrap();
-        for (law, shape) in [(TimeLaw::Quintic, Shape::ControlledPoint), (TimeLaw::Linear, Shape::Axle { l: 0.1 })] {
+        for (law, shape) in
+            [(Polynomial::Quintic, Shape::ControlledPoint), (Polynomial::Linear, Shape::Axle { l: 0.1 })]
+        {
             let r = Reference {
                 curve,
                 goal: Vec2::new(1.0, -1.0),

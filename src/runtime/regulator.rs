@@ -256,6 +256,9 @@ pub struct Regulator {
     /// The turning-point offset c (m) the plan was made for: the pose and goal are moved
     /// c back along their headings (0: the reported point).
     offset: f64,
+    /// The first plan's tau (s): `Config::tau`, or with tau = 0 the one the limits allow;
+    /// the measure of the final window (replans keep the arrival).
+    tau: f64,
 }
 
 impl Regulator {
@@ -279,7 +282,8 @@ impl Regulator {
     fn build(config: &Config, plan: Option<&Plan>) -> Regulator {
         let plan = plan.filter(|_| config.controller.plans());
         Regulator {
-            guide: plan.map_or(Guide::Goal(config.goal), |p| Guide::Path { reference: p.reference, path: p.chosen }),
+            guide: plan
+                .map_or(Guide::Goal(config.goal), |p| Guide::Path { reference: p.reference.clone(), path: p.chosen }),
             point: VirtualPoint { l: config.l, direction: plan.map_or(Direction::Forward, |p| p.chosen.spec.pass) },
             controller: Controller::new(config.tracker_gains()),
             // the heading-exact reference and the baselines put the axle centre on the goal
@@ -299,6 +303,7 @@ impl Regulator {
             identifier: (config.identify == Identification::On && config.planner.kind == PlannerKind::HeadingExact)
                 .then(Identifier::default),
             offset: 0.0,
+            tau: plan.map_or(config.tau, |p| p.reference.tau),
         }
     }
 
@@ -350,7 +355,7 @@ impl Regulator {
         }
         let arrival = reference.t0 + reference.tau;
         let near = (pose.position() - config.goal.position()).norm() < FINAL_DISTANCE * config.l;
-        if arrival - t < FINAL_WINDOW * config.tau || near {
+        if arrival - t < FINAL_WINDOW * self.tau || near {
             return None;
         }
         let Replanning { period, error } = config.replan;
@@ -392,7 +397,7 @@ impl Regulator {
     pub fn adopt(&mut self, attempt: &Attempt) {
         self.planned_at = attempt.t;
         if let Ok(plan) = &attempt.plan {
-            self.guide = Guide::Path { reference: plan.reference, path: plan.chosen };
+            self.guide = Guide::Path { reference: plan.reference.clone(), path: plan.chosen };
             self.offset = attempt.offset;
         }
     }
@@ -497,6 +502,12 @@ impl Regulator {
         if !tracking.clipped && !limited && tracking.terminal.is_none() {
             self.controller.advance(&self.point, &tracking.sample, h);
         }
+    }
+
+    /// The first plan's tau (s): `Config::tau`, or with tau = 0 the arrival after the
+    /// start time the limits allow; the arrival is at the start time plus this.
+    pub fn planned_tau(&self) -> f64 {
+        self.tau
     }
 
     /// The chosen path; `None` for the stabiliser.

@@ -189,7 +189,7 @@ fn summarize(scenario: &Scenario, regulator: &Regulator, trajectory: &[Record]) 
         axle: (r.pose.position() - goal.position()).norm(),
         heading: wrap(r.pose.theta - goal.theta),
     };
-    let arrival = scenario.start_time + scenario.config.tau;
+    let arrival = scenario.start_time + regulator.planned_tau();
     let at_tau = trajectory
         .iter()
         .min_by(|a, b| (a.t - arrival).abs().total_cmp(&(b.t - arrival).abs()))

@@ -34,6 +34,8 @@ struct Chosen {
     phi: f64,
     frame_angle: f64,
     path_length: f64,
+    /// The planned arrival time (s, absolute): t0 + tau of the reference.
+    arrival: f64,
 }
 
 impl Chosen {
@@ -45,6 +47,7 @@ impl Chosen {
             phi: path.map_or(0.0, Assessed::start_angle),
             frame_angle: path.map_or(0.0, |p| p.spec.frame),
             path_length: path.map_or(0.0, |p| p.length),
+            arrival: regulator.reference().map_or(0.0, |r| r.t0 + r.tau),
         }
     }
 }
@@ -156,7 +159,7 @@ impl PoseRegulator {
                 path.start_angle().to_degrees(),
                 path.spec.pass,
                 path.length,
-                t0 + self.config.tau
+                t0 + regulator.planned_tau()
             )),
             None => log.event(format_args!(
                 "started {why} from ({x}, {y}, {theta} rad), t0 = {t0} s: the stabiliser steers to the goal \
@@ -306,6 +309,9 @@ impl Model for PoseRegulator {
                 .discrete(),
             V::output("path_length", "Length of the chosen path")
                 .real_output("m", |m: &Self| m.out.chosen.path_length)
+                .discrete(),
+            V::output("arrival", "Planned arrival time t0 + tau (with tau = 0 the limits' earliest), 0 not planned")
+                .real_output("s", |m: &Self| m.out.chosen.arrival)
                 .discrete(),
             V::output("x_est", "Estimated x of the axle centre, tracked with (x itself when pose_* are 0)")
                 .real_output("m", |m: &Self| m.out.estimate.x)
