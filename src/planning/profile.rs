@@ -10,7 +10,7 @@
 //!     alpha = kappa_s v^2 + kappa a   (kappa_s = d kappa / d arc length).
 //! The speed limits bound u at every node (v_max, omega_max / |kappa|, the wheels, and
 //! |kappa_s| v^2 <= alpha_max, so that holding v is always admissible); a_max and
-//! alpha_max bound u_sigma as a function of u. A forward pass from rest at sigma = 0
+//! alpha_max bound u_sigma as a function of u (affinely, at each node). A forward pass from rest at sigma = 0
 //! takes the steepest admissible rise, a backward pass from rest at sigma = 1 the
 //! steepest admissible fall, each clamped to the other and to the speed limits (the
 //! classic numerical phase-plane method). u is linear in sigma on each cell, so sigma''
@@ -100,18 +100,26 @@ impl Share {
         .fold((f64::INFINITY, Bound::V), |best, next| if next.0 < best.0 { next } else { best })
     }
 
-    /// The admissible interval of a = dv/dt at v^2 = `vv` (it holds 0 where vv is within
-    /// the node's speed limit), with the limits that set its ends.
-    fn accelerations(&self, node: &Node, vv: f64) -> ((f64, Bound), (f64, Bound)) {
-        let (mut lo, mut hi) = ((-self.a, Bound::A), (self.a, Bound::A));
-        if node.kappa != 0.0 && self.alpha.is_finite() {
-            let ends = ((-self.alpha - node.kappa_s * vv) / node.kappa, (self.alpha - node.kappa_s * vv) / node.kappa);
-            let (low, high) = (ends.0.min(ends.1), ends.0.max(ends.1));
-            if low > lo.0 {
-                lo = (low, Bound::Alpha);
-            }
-            if high < hi.0 {
-                hi = (high, Bound::Alpha);
+    /// The admissible interval of c = du/dsigma of a cell at one of its nodes, where u =
+    /// u0 + c e (e = 0 at the node the step starts from, +-dx at the other), with the
+    /// limits that set its ends. At the node a = f_sigma u + f c / 2 and alpha =
+    /// kappa_s f^2 u + kappa a are both affine in c: |p + q c| <= B bounds c on one side
+    /// each way.
+    fn slopes(&self, node: &Node, u0: f64, e: f64) -> ((f64, Bound), (f64, Bound)) {
+        let (mut lo, mut hi) = ((f64::NEG_INFINITY, Bound::A), (f64::INFINITY, Bound::A));
+        let turn = node.kappa_s * node.f * node.f + node.kappa * node.f_sigma; // d alpha / du at fixed a
+        let a = (node.f_sigma * u0, node.f_sigma * e + node.f / 2.0);
+        let alpha = (turn * u0, turn * e + node.kappa * node.f / 2.0);
+        for ((p, q), max, bound) in [(a, self.a, Bound::A), (alpha, self.alpha, Bound::Alpha)] {
+            if max.is_finite() && q != 0.0 {
+                let ends = ((-max - p) / q, (max - p) / q);
+                let (low, high) = (ends.0.min(ends.1), ends.0.max(ends.1));
+                if low > lo.0 {
+                    lo = (low, bound);
+                }
+                if high < hi.0 {
+                    hi = (high, bound);
+                }
             }
         }
         (lo, hi)
@@ -138,35 +146,26 @@ impl Profile {
             Node { f, f_sigma: along / f, kappa, kappa_s, u_max: vv / (f * f), speed_bound }
         });
         // u on the nodes, and which limit bounds each cell: forward from rest, the
-        // steepest rise the acceleration limits admit at both ends of the cell (with
-        // the end's u predicted from the start's bound) ...
+        // steepest rise the acceleration limits admit at both ends of the cell ...
         let mut u = [0.0; CELLS + 1];
         let mut rise = [Bound::V; CELLS];
         for i in 0..CELLS {
             let (a, b) = (&nodes[i], &nodes[i + 1]);
-            let (_, (hi, bound)) = share.accelerations(a, a.f * a.f * u[i]);
-            let c = 2.0 * (hi - a.f_sigma * u[i]) / a.f;
-            let predicted = (u[i] + c * dx).clamp(0.0, b.u_max);
-            let (_, (hi_end, bound_end)) = share.accelerations(b, b.f * b.f * predicted);
-            let c_end = (hi_end - b.f_sigma * u[i]) / (b.f_sigma * dx + b.f / 2.0);
-            let (c, bound) =
-                if c_end < c && b.f_sigma * dx + b.f / 2.0 > 0.0 { (c_end, bound_end) } else { (c, bound) };
+            let (_, start) = share.slopes(a, u[i], 0.0);
+            let (_, end) = share.slopes(b, u[i], dx);
+            let (c, bound) = if end.0 < start.0 { end } else { start };
             u[i + 1] = (u[i] + c * dx).clamp(0.0, b.u_max);
             rise[i] = if u[i + 1] == b.u_max { b.speed_bound } else { bound };
         }
         u[CELLS] = 0.0;
-        // ... and backward from rest, the steepest fall
+        // ... and backward from rest, the steepest fall admitted at both ends
         let mut fall: [Option<Bound>; CELLS] = [None; CELLS];
         for i in (0..CELLS).rev() {
             let (a, b) = (&nodes[i], &nodes[i + 1]);
-            let ((lo, bound), _) = share.accelerations(b, b.f * b.f * u[i + 1]);
-            let c = 2.0 * (lo - b.f_sigma * u[i + 1]) / b.f;
-            let predicted = (u[i + 1] - c * dx).max(0.0);
-            let ((lo_start, bound_start), _) = share.accelerations(a, a.f * a.f * predicted);
-            let c_start = (lo_start - a.f_sigma * u[i + 1]) / (a.f / 2.0 - a.f_sigma * dx);
-            let (c, bound) =
-                if c_start > c && a.f / 2.0 - a.f_sigma * dx > 0.0 { (c_start, bound_start) } else { (c, bound) };
-            let back = (u[i + 1] - c * dx).max(0.0);
+            let (end, _) = share.slopes(b, u[i + 1], 0.0);
+            let (start, _) = share.slopes(a, u[i + 1], -dx);
+            let (c, bound) = if start.0 > end.0 { start } else { end };
+            let back = (u[i + 1] - c * dx).clamp(0.0, a.u_max);
             if back < u[i] {
                 u[i] = back;
                 fall[i] = Some(bound);
@@ -204,6 +203,9 @@ impl Profile {
 
     /// (sigma(r), dsigma/dr) for r in [0, 1].
     pub fn eval(&self, r: f64) -> (f64, f64) {
+        if r >= 1.0 {
+            return (1.0, 0.0); // the last cell's formula leaves rounding there
+        }
         let (i, r0, w0, k) = self.cell(r);
         let rho = r - r0;
         ((i as f64 / CELLS as f64 + rho * (w0 + 0.5 * k * rho)).min(1.0), w0 + k * rho)
