@@ -1,17 +1,21 @@
-//! Speed targets of the core: planning <= 50 us, a warm replan <= 200 us, controller step <= 200 ns, a 30 s closed
+//! Speed targets of the core: planning <= 50 us (with the shaped time law's profile of each
+//! candidate <= 1 ms), a warm replan <= 200 us, controller step <= 200 ns, a 30 s closed
 //! loop at 10 ms <= 2 ms; and the bounded work of the worst admitted calls (<= 50 ms): the
 //! finest planning grid with the limits check, a huge plant step under a fast sinusoid;
 //! and the pose estimator's step with a late sample to replay.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use posereg::control::sample::Sample;
+use posereg::planning::options::PLAN_SHARE;
 use posereg::planning::planner::replan;
+use posereg::planning::profile::Profile;
 use posereg::robot::actuators::Actuators;
+use posereg::robot::limits::Limits;
 use posereg::robot::plant::{Disturbance, Motion};
 use posereg::robot::virtual_point::VirtualPoint;
 use posereg::{
     plan, simulate, Command, Config, Controller, Direction, DirectionMode, Estimator, EstimatorSpec, Gains,
-    PlannerKind, Pose, Scenario, Target, Unicycle, Vec2, PAPER_START,
+    PlannerKind, Pose, Scenario, Target, TimeLaw, Unicycle, Vec2, PAPER_START,
 };
 use std::hint::black_box;
 
@@ -23,6 +27,27 @@ fn planning(c: &mut Criterion) {
     config.planner.kind = PlannerKind::Paper;
     c.bench_function("plan: paper start, 40 candidates a pass", |b| {
         b.iter(|| plan(black_box(PAPER_START), black_box(&config), 0.0).unwrap())
+    });
+}
+
+fn shaped(c: &mut Criterion) {
+    // the limits of tests/time_law.rs: the profile of every candidate the direction, length
+    // and cusp filters leave, against the quintic's peaks check of the same candidates
+    let limits = Limits { v_max: 0.6, omega_max: 1.0, a_max: 0.5, alpha_max: 2.0, wheel_speed_max: 0.0 };
+    let mut config = Config { goal: Pose::new(0.0, 0.0, 150f64.to_radians()), ..Config::default() };
+    config.planner.limits = limits;
+    c.bench_function("plan: heading-exact, quintic, limits checked (peaks)", |b| {
+        b.iter(|| plan(black_box(PAPER_START), black_box(&config), 0.0).unwrap())
+    });
+    config.planner.time_law = TimeLaw::Shaped;
+    config.tau = 0.0;
+    let first = plan(PAPER_START, &config, 0.0).unwrap();
+    c.bench_function("plan: heading-exact, shaped, tau = 0 (a profile per candidate)", |b| {
+        b.iter(|| plan(black_box(PAPER_START), black_box(&config), 0.0).unwrap())
+    });
+    let curve = first.chosen.curve;
+    c.bench_function("profile: one axle path, 128 cells", |b| {
+        b.iter(|| Profile::new(black_box(&curve), black_box(&limits), &config.wheels, PLAN_SHARE))
     });
 }
 
@@ -140,5 +165,5 @@ fn estimator_step(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, planning, replanning, controller_step, closed_loop, worst_cases, estimator_step);
+criterion_group!(benches, planning, shaped, replanning, controller_step, closed_loop, worst_cases, estimator_step);
 criterion_main!(benches);
