@@ -91,6 +91,12 @@ proptest! {
         for (k, used) in usage(&p, &config, &start).into_iter().enumerate() {
             prop_assert!(used <= 1.0, "limit {k}: {used} of the share");
         }
+        // z_d and z_d' continuous: across the profile's nodes too
+        for k in 1..200 {
+            let t = 2.0 + tau * k as f64 / 200.0;
+            let (before, after) = (p.reference.at(t - 1e-9), p.reference.at(t + 1e-9));
+            prop_assert!((after.0 - before.0).norm() < 1e-8 && (after.1 - before.1).norm() < 1e-6, "t {t}");
+        }
         // at rest on the path's end at t0 + tau (to rounding: t0 + tau - t0 is tau to an ulp)
         let end = p.reference.goal + p.reference.shaped(1.0).0;
         let (z, dz) = p.reference.at(2.0 + tau);

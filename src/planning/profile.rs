@@ -233,11 +233,13 @@ mod tests {
         assert!((p.duration - exact).abs() < 1e-9, "{} vs {exact}", p.duration);
         assert_eq!(p.bound, Bound::A, "accelerating and braking take 5 s of the 7.5");
         assert_eq!((p.eval(0.0), p.eval(1.0)), ((0.0, 0.0), (1.0, 0.0)));
-        // sigma continuous and its rate the derivative of sigma
+        // sigma continuous, its rate the derivative of sigma and the acceleration the rate's
         let h = 1e-7;
         for r in [0.05, 0.3, 0.5, 0.77, 0.95] {
             let fd = (p.eval(r + h).0 - p.eval(r - h).0) / (2.0 * h);
             assert!((fd - p.eval(r).1).abs() < 1e-6, "r {r}");
+            let fd = (p.eval(r + h).1 - p.eval(r - h).1) / (2.0 * h);
+            assert!((fd - p.acceleration(r)).abs() < 1e-5 * p.acceleration(r).abs().max(1.0), "r {r}");
         }
     }
 }

@@ -94,7 +94,7 @@ pub struct PoseErrors {
 pub struct Summary {
     /// At the end of the run.
     pub end: PoseErrors,
-    /// At the sample nearest t0 + tau.
+    /// At the sample nearest the planned arrival t0 + tau (`Regulator::planned_tau`).
     pub at_tau: PoseErrors,
     /// Mean of |e|^2 over the samples in [t0, t0 + tau] (m^2); for the stabiliser, which
     /// tracks nothing, of the distance to the goal.

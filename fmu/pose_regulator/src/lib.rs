@@ -1,5 +1,6 @@
 //! PoseRegulator.fmu: plans when initialization ends, from the pose inputs as they stand
-//! then, with tau counted from the experiment's start time; plans again at the first
+//! then, with tau counted from the experiment's start time (tau = 0: as early as the
+//! limits allow, the output `arrival` says when); plans again at the first
 //! communication point if the pose inputs differ there, and once more at the second if
 //! the pose jumped by more than 1 m in the first step (a master that sets inputs only
 //! before each step, or feeds its connectors' initial zeros first, gets the same run as
