@@ -49,6 +49,10 @@ fn shaped(c: &mut Criterion) {
     c.bench_function("profile: one axle path, 128 cells", |b| {
         b.iter(|| Profile::new(black_box(&curve), black_box(&limits), &config.wheels, PLAN_SHARE))
     });
+    config.planner.phi_step = 2f64.to_radians();
+    c.bench_function("worst plan: heading-exact, shaped, tau = 0, phi_step 2 deg (1116 candidates)", |b| {
+        b.iter(|| plan(black_box(PAPER_START), black_box(&config), 0.0).unwrap())
+    });
 }
 
 fn replanning(c: &mut Criterion) {
