@@ -85,7 +85,8 @@ pub enum Follower {
 }
 
 /// One planning run: from `start` at time `t0` (s) to `goal`, arriving `tau` seconds
-/// after `t0`, for a controlled point at `l` (m) from the axle.
+/// after `t0` (0: as early as the limits allow, with the shaped time law), for a
+/// controlled point at `l` (m) from the axle.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Request {
     pub start: Pose,

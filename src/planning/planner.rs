@@ -269,6 +269,9 @@ impl Task {
 
 /// Plans the request. The paper's planner tries its own frame first and turned frames
 /// only when nothing there is admissible; the heading-exact planner always uses all six.
+/// With the shaped time law and tau = 0 every candidate fits the limits; the plan's tau
+/// is then the chosen one's T_opt, rounded up to ARRIVAL_STEP (`earliest`): the choice is
+/// by the usual cost, which ranks how well the path can be followed, not by arrival.
 /// The request's values are taken as they are: `parameters::plan` checks them first.
 pub fn plan(request: &Request) -> Result<Plan, Error> {
     Task::new(request, None).plan()

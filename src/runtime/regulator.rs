@@ -29,7 +29,8 @@ pub struct Config {
     pub gains: GainSet,
     /// l: distance of the controlled point from the axle (m).
     pub l: f64,
-    /// tau: arrival time, counted from the start time (s).
+    /// tau: arrival time, counted from the start time (s); 0: as early as the limits
+    /// allow (the shaped time law; the plan says when, `Regulator::planned_tau`).
     pub tau: f64,
     pub goal: Pose,
     pub planner: Options,
