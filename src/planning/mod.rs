@@ -1,7 +1,8 @@
 //! Layer 3, planning: the four candidate families (`path`), the reference they become in
-//! time with its time law and nominal peaks (`reference`), the candidates' assessment and
-//! cost (`candidate`), the planner that picks one (`planner`) and the route of legs
-//! through waypoints (`route`). Imports numerics and the robot model.
+//! time with its time law and nominal peaks (`reference`; the law shaped by the limits in
+//! `profile`), the candidates' assessment and cost (`candidate`), the planner that picks
+//! one (`planner`) and the route of legs through waypoints (`route`). Imports numerics
+//! and the robot model.
 
 pub mod candidate;
 pub mod course;
@@ -9,5 +10,6 @@ pub mod error;
 pub mod options;
 pub mod path;
 pub mod planner;
+pub mod profile;
 pub mod reference;
 pub mod route;

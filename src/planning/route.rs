@@ -45,15 +45,27 @@ pub fn check_waypoints(waypoints: &[Waypoint], t0: f64, arrival: f64) -> Result<
 /// request's start and t0) to the next waypoint's, the last to the request's goal at its
 /// arrival t0 + tau.
 pub fn legs(request: &Request, waypoints: &[Waypoint]) -> Vec<Request> {
-    let arrival = request.t0 + request.tau;
+    let arrival = arrival(request);
     let mut requests = Vec::with_capacity(waypoints.len() + 1);
     let (mut start, mut t0) = (request.start, request.t0);
     for w in waypoints {
         requests.push(Request { start, goal: w.pose, t0, tau: w.t - t0, ..*request });
         (start, t0) = (w.pose, w.t);
     }
-    requests.push(Request { start, t0, tau: arrival - t0, ..*request });
+    // tau = 0, the shaped law's "as early as the limits allow", holds for the last leg
+    let tau = if request.tau == 0.0 { 0.0 } else { arrival - t0 };
+    requests.push(Request { start, t0, tau, ..*request });
     requests
+}
+
+/// The request's arrival (s): t0 + tau, or with tau = 0 (the shaped law's earliest)
+/// open: the last leg arrives as early as the limits allow after the last waypoint.
+fn arrival(request: &Request) -> f64 {
+    if request.tau == 0.0 {
+        f64::INFINITY
+    } else {
+        request.t0 + request.tau
+    }
 }
 
 /// Plans the route of `request` through `waypoints`: one plan per leg, in order, those
@@ -65,7 +77,7 @@ pub fn plan_route(request: &Request, waypoints: &[Waypoint]) -> Result<Vec<Plan>
     if waypoints.is_empty() {
         return Ok(vec![plan(request)?]);
     }
-    check_waypoints(waypoints, request.t0, request.t0 + request.tau)?;
+    check_waypoints(waypoints, request.t0, arrival(request))?;
     let requests = legs(request, waypoints);
     let count = requests.len();
     let leg = |k: usize, error| Error::Leg { leg: k + 1, legs: count, error: Box::new(error) };
