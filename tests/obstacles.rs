@@ -356,3 +356,24 @@ fn the_native_loop_plans_around_the_course_obstacles() {
         }
     }
 }
+
+#[test]
+fn with_tau_0_the_legs_arrive_as_early_as_they_can_one_after_the_other() {
+    let mut config = Config { tau: 0.0, ..Config::default() };
+    config.planner.time_law = posereg::TimeLaw::Shaped;
+    config.planner.limits =
+        posereg::Limits { v_max: 0.6, omega_max: 1.0, a_max: 0.5, alpha_max: 2.0, ..Default::default() };
+    let request = config.request(PAPER_START, 0.0);
+    let legs = plan_among(&request, &[obstacle(1.5, 1.0, 1.2)], PIONEER).unwrap();
+    assert!(legs.len() >= 2, "{} legs", legs.len());
+    for pair in legs.windows(2) {
+        let (before, after) = (&pair[0].reference, &pair[1].reference);
+        assert!(
+            before.tau > 0.0 && after.t0 == before.t0 + before.tau,
+            "{} + {} vs {}",
+            before.t0,
+            before.tau,
+            after.t0
+        );
+    }
+}

@@ -251,3 +251,24 @@ fn a_refused_goal_change_leaves_the_regulator_as_it_was() {
     let tracking = regulator.track(5.0, &s.start);
     assert_eq!(tracking.z_d, moved.goal.position());
 }
+
+/// With the shaped law and tau = 0 the waypoints keep their times and the last leg
+/// arrives as early as the limits allow after the last one: the closed loop (PIC) passes
+/// each waypoint and ends on the goal at the planned arrival.
+#[test]
+fn tau_zero_ends_the_last_leg_as_early_as_the_limits_allow() {
+    let mut s = scenario(Gains::PAPER_PIC, two());
+    s.config.tau = 0.0;
+    s.config.planner.time_law = posereg::TimeLaw::Shaped;
+    s.config.planner.limits =
+        posereg::Limits { v_max: 0.6, omega_max: 1.0, a_max: 0.5, alpha_max: 2.0, ..Default::default() };
+    let (_, plans) = start(&s.config, s.start, 0.0).unwrap();
+    let last = &plans.last().unwrap().reference;
+    let arrival = last.t0 + last.tau;
+    assert_eq!(last.t0, 20.0);
+    assert!(arrival > 20.0 && arrival < 30.0, "arrival {arrival} s");
+    s.stop_time = arrival + 2.0;
+    let outcome = simulate(&s).unwrap();
+    assert_at_waypoints(&outcome, "PIC, tau = 0");
+    assert_at_goal(&outcome, "PIC, tau = 0");
+}

@@ -284,11 +284,22 @@ impl Search<'_> {
 
     /// The route's legs with their goals, the time shared out in proportion to the
     /// legs' lengths (equal mean speeds), each leg replanned for its new time; the route
-    /// as found when a replan fails (a limit that the new time breaks).
+    /// as found when a replan fails (a limit that the new time breaks). With tau = 0
+    /// (the shaped law's "as early as the limits allow") every leg arrives as early as
+    /// it can, each moved to start when the one before arrives (a path does not depend
+    /// on its t0).
     fn retimed(&mut self, request: &Request, route: Route) -> Vec<(Pose, Plan)> {
+        let mut t0 = request.t0;
+        if request.tau == 0.0 {
+            let shifted = |(leg, mut plan): (Request, Plan)| {
+                plan.reference.t0 = t0;
+                t0 += plan.reference.tau;
+                (leg.goal, plan)
+            };
+            return route.into_iter().map(shifted).collect();
+        }
         let total = length(&route);
         let end = request.t0 + request.tau;
-        let mut t0 = request.t0;
         let mut legs = Vec::with_capacity(route.len());
         for (k, (leg, plan)) in route.iter().enumerate() {
             let tau = if k + 1 == route.len() { end - t0 } else { request.tau * plan.chosen.length / total };

@@ -31,7 +31,8 @@ pub struct Config {
     pub gains: GainSet,
     /// l: distance of the controlled point from the axle (m).
     pub l: f64,
-    /// tau: arrival time, counted from the start time (s).
+    /// tau: arrival time, counted from the start time (s); 0: as early as the limits
+    /// allow (the shaped time law; the plan says when, `Regulator::arrival`).
     pub tau: f64,
     pub goal: Pose,
     pub planner: Options,
@@ -222,7 +223,6 @@ struct Leg {
 
 impl Leg {
     // a clone, not a copy: `Reference` holds a time law that need not stay `Copy`
-    #[allow(clippy::clone_on_copy)]
     fn of(plan: &Plan, goal: Pose, tau: f64) -> Leg {
         Leg { reference: plan.reference.clone(), path: plan.chosen, goal, tau }
     }
@@ -637,6 +637,13 @@ impl Regulator {
     fn switched(&self, direction: Direction, sample: &Sample) -> (Controller, VirtualPoint) {
         let point = VirtualPoint { direction, ..self.point };
         (self.controller.redirected(&self.point, &point, sample), point)
+    }
+
+    /// The planned arrival (s, absolute): the last leg's, which replans keep and a goal
+    /// change moves (`Config::tau` after the start time, or with tau = 0 the earliest the
+    /// limits allow); `None` for the stabiliser.
+    pub fn arrival(&self) -> Option<f64> {
+        self.reference().map(|r| r.t0 + r.tau)
     }
 
     /// The route's last leg, which ends on the goal; `None` for the stabiliser.

@@ -107,7 +107,7 @@ pub struct PoseErrors {
 pub struct Summary {
     /// At the end of the run.
     pub end: PoseErrors,
-    /// At the sample nearest t0 + tau.
+    /// At the sample nearest the planned arrival t0 + tau (`Regulator::arrival`).
     pub at_tau: PoseErrors,
     /// Mean of |e|^2 over the samples in [t0, t0 + tau] (m^2); for the stabiliser, which
     /// tracks nothing, of the distance to the goal.
@@ -219,7 +219,7 @@ fn summarize(scenario: &Scenario, config: &Config, regulator: &Regulator, trajec
         axle: (r.pose.position() - goal.position()).norm(),
         heading: wrap(r.pose.theta - goal.theta),
     };
-    let arrival = scenario.start_time + config.tau;
+    let arrival = regulator.arrival().unwrap_or(scenario.start_time + config.tau);
     let at_tau = trajectory
         .iter()
         .min_by(|a, b| (a.t - arrival).abs().total_cmp(&(b.t - arrival).abs()))
