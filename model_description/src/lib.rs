@@ -209,6 +209,7 @@ pub struct ScalarVariable {
 pub enum VariableType {
     Real(RealType),
     Integer(IntegerType),
+    String(StringType),
 }
 
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
@@ -233,6 +234,13 @@ pub struct IntegerType {
     pub max: Option<i32>,
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
     pub start: Option<i32>,
+}
+
+/// A String variable's type element: its start text (FMI 2.0 has no min, max or unit for text).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct StringType {
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    pub start: Option<String>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -234,4 +234,9 @@ pub enum Value {
         #[serde(rename = "@value")]
         value: i32,
     },
+    #[serde(rename = "ssv:String")]
+    String {
+        #[serde(rename = "@value")]
+        value: String,
+    },
 }

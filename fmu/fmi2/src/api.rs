@@ -95,8 +95,18 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Result<&'a mut [T], String> {
 
 /// A C string as UTF-8; `None` if null or not UTF-8.
 unsafe fn text<'a>(s: fmi2String) -> Option<&'a str> {
+    // SAFETY: the caller's string, under the same contract.
+    unsafe { utf8(s) }.ok()
+}
+
+/// A C string as UTF-8, or why it is not one.
+unsafe fn utf8<'a>(s: fmi2String) -> Result<&'a str, String> {
+    if s.is_null() {
+        return Err("a null pointer".into());
+    }
     // SAFETY: a non-null fmi2String is NUL-terminated (the safety contract).
-    (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }.to_str().ok()).flatten()
+    let bytes = unsafe { CStr::from_ptr(s) };
+    bytes.to_str().map_err(|e| format!("not UTF-8 (from byte {})", e.valid_up_to()))
 }
 
 /// Non-null out-pointer.
@@ -256,14 +266,15 @@ pub unsafe fn get_boolean<M: Model>(
     unsafe { call::<M>(c, Function::GetBoolean, |i| i.no_variables_of("Boolean", slice(vr, n)?)) }
 }
 
+/// The texts written stay valid until the next fmi2GetString on this instance.
 pub unsafe fn get_string<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,
-    _v: *mut fmi2String,
+    v: *mut fmi2String,
 ) -> fmi2Status {
-    // SAFETY: the safety contract covers c and the n value references.
-    unsafe { call::<M>(c, Function::GetString, |i| i.no_variables_of("String", slice(vr, n)?)) }
+    // SAFETY: the safety contract covers c and both arrays of n elements.
+    unsafe { call::<M>(c, Function::GetString, |i| i.get_string(slice(vr, n)?, slice_mut(v, n)?)) }
 }
 
 pub unsafe fn set_real<M: Model>(
@@ -296,14 +307,21 @@ pub unsafe fn set_boolean<M: Model>(
     unsafe { call::<M>(c, Function::SetBoolean, |i| i.no_variables_of("Boolean", slice(vr, n)?)) }
 }
 
+/// The texts are read during the call only: the setters copy them.
 pub unsafe fn set_string<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,
-    _v: *const fmi2String,
+    v: *const fmi2String,
 ) -> fmi2Status {
-    // SAFETY: the safety contract covers c and the n value references.
-    unsafe { call::<M>(c, Function::SetString, |i| i.no_variables_of("String", slice(vr, n)?)) }
+    // SAFETY: the safety contract covers c, both arrays of n elements and the texts (each
+    // null or NUL-terminated).
+    unsafe {
+        call::<M>(c, Function::SetString, |i| {
+            let texts: Vec<Result<&str, String>> = slice(v, n)?.iter().map(|&s| utf8(s)).collect();
+            i.set_string(slice(vr, n)?, &texts)
+        })
+    }
 }
 
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {

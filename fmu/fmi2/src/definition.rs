@@ -6,8 +6,8 @@ use crate::variables::{Access, Role, Variable};
 use crate::Model;
 use model_description::{
     BaseUnit, Causality, CoSimulation, DefaultExperiment, DisplayUnit, Initial, IntegerType, LogCategories,
-    ModelDescription, ModelStructure, ModelVariables, RealType, ScalarVariable, Unit, UnitDefinitions, Unknown,
-    Unknowns, Variability, VariableType,
+    ModelDescription, ModelStructure, ModelVariables, RealType, ScalarVariable, StringType, Unit, UnitDefinitions,
+    Unknown, Unknowns, Variability, VariableType,
 };
 use std::ffi::CString;
 use std::sync::{Arc, Mutex};
@@ -135,7 +135,7 @@ fn unit_spec<M: Model>(name: &str) -> Option<&'static UnitSpec> {
 
 /// Names unique and plain, units declared, display units defined for their unit, the
 /// start values of Real parameters and inputs finite (after that, only their setters
-/// change them).
+/// change them), start texts free of NUL (C strings cannot hold one).
 fn check_table<M: Model>(table: &[Variable<M>]) -> Result<(), String> {
     let start = M::default();
     for (i, v) in table.iter().enumerate() {
@@ -158,6 +158,11 @@ fn check_table<M: Model>(table: &[Variable<M>]) -> Result<(), String> {
         if let Access::Real { get, set: Some(_), .. } = &v.access {
             if !get(&start).is_finite() {
                 return Err(format!("variable '{}': the start value {} is not finite", v.name, get(&start)));
+            }
+        }
+        if let Access::String { get, .. } = &v.access {
+            if get(&start).contains('\0') {
+                return Err(format!("variable '{}': the start text holds a NUL byte", v.name));
             }
         }
     }
@@ -190,7 +195,8 @@ fn scalar<M: Model>(v: &Variable<M>, value_reference: u32, start: &M) -> ScalarV
         _ => Variability::Discrete,
     };
     let (causality, variability, initial) = match v.role {
-        Role::Parameter => (Causality::Parameter, Variability::Fixed, Some(Initial::Exact)),
+        Role::Parameter { tunable: false } => (Causality::Parameter, Variability::Fixed, Some(Initial::Exact)),
+        Role::Parameter { tunable: true } => (Causality::Parameter, Variability::Tunable, Some(Initial::Exact)),
         Role::Input => (Causality::Input, continuous(false), None),
         Role::Output { discrete, .. } => (Causality::Output, continuous(discrete), Some(Initial::Calculated)),
     };
@@ -205,6 +211,7 @@ fn scalar<M: Model>(v: &Variable<M>, value_reference: u32, start: &M) -> ScalarV
         Access::Integer { get, min, max, .. } => {
             VariableType::Integer(IntegerType { min: *min, max: *max, start: has_start.then(|| get(start)) })
         }
+        Access::String { get, .. } => VariableType::String(StringType { start: has_start.then(|| get(start)) }),
     };
     ScalarVariable {
         name: v.name.to_string(),

@@ -1,5 +1,5 @@
 //! One FMU instance: the state machine of FMI 2.0 co-simulation (section 4.2.4), the
-//! logger, the variable dispatch and FMU state. Everything is per instance; the table
+//! logger, the variable dispatch (Real, Integer, String; tunable parameters) and FMU state. Everything is per instance; the table
 //! is the model's `Definition`, built once per process.
 
 use crate::definition::Definition;
@@ -148,6 +148,9 @@ pub(crate) struct Snapshot<M> {
     /// (h, n) while every step so far had size h: the time is then start + n h, free of
     /// the rounding a running sum collects.
     pub uniform: Option<(f64, u64)>,
+    /// The tunable parameters set in step mode that the model has not yet been told of
+    /// (`Model::tuned`), by value reference, each once.
+    pub tuned: Vec<fmi2ValueReference>,
 }
 
 impl<M: Model> Snapshot<M> {
@@ -160,6 +163,7 @@ impl<M: Model> Snapshot<M> {
             stop_time: None,
             dirty: true,
             uniform: None,
+            tuned: Vec::new(),
         }
     }
 }
@@ -171,6 +175,9 @@ pub(crate) struct Instance<M: Model> {
     /// The FMU states this instance handed out and has not freed: only these are read,
     /// and fmi2FreeInstance frees those the importer forgot.
     states: HashSet<usize>,
+    /// The texts the last fmi2GetString pointed to: kept until the next one, as FMI 2.0
+    /// requires them to outlive the call.
+    strings: Vec<CString>,
 }
 
 impl<M: Model> Drop for Instance<M> {
@@ -189,7 +196,7 @@ fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= TIME_TOLERANCE * a.abs().max(b.abs()).max(1.0)
 }
 
-/// A type of variable the layer reads and writes (Real, Integer): where its accessors
+/// A type of number the layer reads and writes (Real, Integer): where its accessors
 /// are in a variable's access, and which values may reach a model.
 trait Scalar<M: Model>: Copy + fmt::Display {
     const NAME: &'static str;
@@ -205,13 +212,13 @@ impl<M: Model> Scalar<M> for f64 {
     fn getter(access: &Access<M>) -> Option<&Getter<M, f64>> {
         match access {
             Access::Real { get, .. } => Some(get),
-            Access::Integer { .. } => None,
+            _ => None,
         }
     }
     fn setter(access: &Access<M>) -> Option<&Setter<M, f64>> {
         match access {
             Access::Real { set, .. } => set.as_ref(),
-            Access::Integer { .. } => None,
+            _ => None,
         }
     }
     /// No NaN or infinity may reach a model.
@@ -225,13 +232,13 @@ impl<M: Model> Scalar<M> for i32 {
     fn getter(access: &Access<M>) -> Option<&Getter<M, i32>> {
         match access {
             Access::Integer { get, .. } => Some(get),
-            Access::Real { .. } => None,
+            _ => None,
         }
     }
     fn setter(access: &Access<M>) -> Option<&Setter<M, i32>> {
         match access {
             Access::Integer { set, .. } => set.as_ref(),
-            Access::Real { .. } => None,
+            _ => None,
         }
     }
     fn admissible(self) -> bool {
@@ -239,12 +246,15 @@ impl<M: Model> Scalar<M> for i32 {
     }
 }
 
-/// Whether the variable may be set in this state.
+/// Whether the variable may be set in this state: inputs always, tunable parameters
+/// too, other parameters before initialization ends.
 fn settable<M: Model>(v: &Variable<M>, state: State) -> Result<(), String> {
     match v.role {
         Role::Input => Ok(()),
-        Role::Parameter if state != State::StepComplete => Ok(()),
-        Role::Parameter => Err(format!("parameter '{}' is fixed: set it before fmi2ExitInitializationMode", v.name)),
+        Role::Parameter { tunable } if tunable || state != State::StepComplete => Ok(()),
+        Role::Parameter { .. } => {
+            Err(format!("parameter '{}' is fixed: set it before fmi2ExitInitializationMode", v.name))
+        }
         Role::Output { .. } => Err(format!("'{}' is an output: it cannot be set", v.name)),
     }
 }
@@ -281,6 +291,7 @@ impl<M: Model> Instance<M> {
             definition,
             now: Snapshot::fresh(),
             states: HashSet::new(),
+            strings: Vec::new(),
         }
     }
 
@@ -353,9 +364,21 @@ impl<M: Model> Instance<M> {
             return Ok(fmi2OK);
         }
         let time = self.now.time;
+        let told = self.tell_tuned(time)?;
         let status = self.with_log(|m, log| m.calculate(time, phase, log))?;
         self.now.dirty = false;
-        Ok(status)
+        Ok(told.max(status))
+    }
+
+    /// Tells the model which tunable parameters were set since it last heard (table order).
+    fn tell_tuned(&mut self, time: f64) -> Outcome {
+        if self.now.tuned.is_empty() {
+            return Ok(fmi2OK);
+        }
+        let mut tuned = std::mem::take(&mut self.now.tuned);
+        tuned.sort_unstable();
+        let names: Vec<&'static str> = tuned.iter().map(|&vr| self.definition.table[vr as usize].name).collect();
+        self.with_log(|m, log| m.tuned(time, &names, log))
     }
 
     /// Every Real variable of a decoded `model` is finite.
@@ -390,20 +413,65 @@ impl<M: Model> Instance<M> {
         Ok(status)
     }
 
-    /// Writes variables of type `T` through their setters, which may refuse a value.
-    fn write<T: Scalar<M>>(&mut self, vrs: &[fmi2ValueReference], values: &[T]) -> Outcome {
+    /// Writes `values` in turn, each once its variable may be set in this state, through
+    /// `apply` (which finds the setter of its type and calls it); a tunable parameter set
+    /// in step mode is recorded for `Model::tuned`.
+    fn write_each<V>(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        values: impl IntoIterator<Item = V>,
+        apply: impl Fn(&Variable<M>, fmi2ValueReference, &mut M, V) -> Result<(), String>,
+    ) -> Outcome {
         let Instance { definition, now, .. } = self; // the table read while the model changes
-        for (&vr, &value) in vrs.iter().zip(values) {
+        for (&vr, value) in vrs.iter().zip(values) {
             let v = Self::variable(definition, vr)?;
             settable(v, now.state)?; // outputs are refused here: they have no setter
-            let set = T::setter(&v.access).ok_or_else(|| Self::mismatch(v, vr, T::NAME))?;
-            if !value.admissible() {
-                return Err(format!("'{}': {value} is not a finite number", v.name).into());
-            }
-            set(&mut now.model, value).map_err(|e| format!("'{}': {e}", v.name))?;
+            apply(v, vr, &mut now.model, value)?;
             now.dirty = true;
+            let tuned = now.state == State::StepComplete && v.role == (Role::Parameter { tunable: true });
+            if tuned && !now.tuned.contains(&vr) {
+                now.tuned.push(vr);
+            }
         }
         Ok(fmi2OK)
+    }
+
+    /// Writes variables of type `T` through their setters, which may refuse a value.
+    fn write<T: Scalar<M>>(&mut self, vrs: &[fmi2ValueReference], values: &[T]) -> Outcome {
+        self.write_each(vrs, values.iter().copied(), |v, vr, model, value: T| {
+            let set = T::setter(&v.access).ok_or_else(|| Self::mismatch(v, vr, T::NAME))?;
+            if !value.admissible() {
+                return Err(format!("'{}': {value} is not a finite number", v.name));
+            }
+            set(model, value).map_err(|e| format!("'{}': {e}", v.name))
+        })
+    }
+
+    /// Writes String variables from the importer's texts (or why one is unreadable: a
+    /// null pointer, not UTF-8), which the setters copy.
+    pub fn set_string(&mut self, vrs: &[fmi2ValueReference], texts: &[Result<&str, String>]) -> Outcome {
+        self.write_each(vrs, texts, |v, vr, model, text| {
+            let Access::String { set: Some(set), .. } = &v.access else { return Err(Self::mismatch(v, vr, "String")) };
+            let text = text.as_deref().map_err(|why| format!("'{}': the text is {why}", v.name))?;
+            set(model, text).map_err(|e| format!("'{}': {e}", v.name))
+        })
+    }
+
+    /// Reads String variables: the pointers written stay valid until the next
+    /// fmi2GetString, as the instance keeps the texts.
+    pub fn get_string(&mut self, vrs: &[fmi2ValueReference], values: &mut [fmi2String]) -> Outcome {
+        let status = self.refresh()?;
+        let mut texts = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            let v = Self::variable(&self.definition, vr)?;
+            let Access::String { get, .. } = &v.access else { return Err(Self::mismatch(v, vr, "String").into()) };
+            texts.push(CString::new(get(&self.now.model)).map_err(|_| format!("'{}' holds a NUL byte", v.name))?);
+        }
+        for (value, text) in values.iter_mut().zip(&texts) {
+            *value = text.as_ptr();
+        }
+        self.strings = texts; // the heap buffers the pointers name do not move
+        Ok(status)
     }
 
     pub fn get_real(&mut self, vrs: &[fmi2ValueReference], values: &mut [f64]) -> Outcome {
@@ -423,7 +491,7 @@ impl<M: Model> Instance<M> {
         self.write(vrs, values)
     }
 
-    /// The model has neither Boolean nor String variables: any reference is an error.
+    /// The model has no Boolean variables: any reference is an error.
     pub fn no_variables_of(&mut self, type_name: &str, vrs: &[fmi2ValueReference]) -> Outcome {
         match vrs.first() {
             None => Ok(fmi2OK),
@@ -517,8 +585,8 @@ impl<M: Model> Instance<M> {
     // snapshot; decoding checks the header, the length and every value.
     const MAGIC: &'static [u8; 8] = b"FMI2STAT";
     /// Raised whenever the snapshot or a model's state changes shape (2: the posereg models' states of issue 15;
-    /// 3: the actuators of issue 16; 5: the regulator's identification).
-    const LAYOUT: u8 = 6;
+    /// 3: the actuators of issue 16; 5: the regulator's identification; 7: the tunable parameters not yet told).
+    const LAYOUT: u8 = 7;
 
     fn header(&self) -> Vec<u8> {
         let mut bytes = Self::MAGIC.to_vec();
@@ -572,9 +640,19 @@ impl<M: Model> Instance<M> {
                 Access::Integer { get, set: Some(set), .. } => {
                     set(&mut trial, get(&snapshot.model)).map_err(|e| e.to_string())
                 }
+                Access::String { get, set: Some(set) } => {
+                    set(&mut trial, &get(&snapshot.model)).map_err(|e| e.to_string())
+                }
                 _ => Ok(()),
             };
             result.map_err(|e| format!("'{}': {e}", v.name))?;
+        }
+        let table = &self.definition.table;
+        for (i, &vr) in snapshot.tuned.iter().enumerate() {
+            let tunable = table.get(vr as usize).is_some_and(|v| v.role == (Role::Parameter { tunable: true }));
+            if !tunable || snapshot.tuned[..i].contains(&vr) {
+                return Err(format!("its changed tunable parameters name value reference {vr} wrongly"));
+            }
         }
         // decoded bytes may hold anything: every Real, outputs too
         self.check_finite(&snapshot.model)

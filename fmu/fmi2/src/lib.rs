@@ -7,8 +7,9 @@
 //! model description and its GUID once per process. The layer supplies the rest: the
 //! per-instance state machine (one table, [`states`]), panic containment (no unwinding
 //! crosses the C boundary), the importer's logger with the standard categories, the GUID
-//! check (the GUID is a digest of the model description), the value-reference dispatch,
-//! and FMU state get/set/serialize.
+//! check (the GUID is a digest of the model description), the value-reference dispatch
+//! (Real, Integer and String), tunable parameters (set between steps, the model told
+//! through [`Model::tuned`]), and FMU state get/set/serialize.
 
 #![deny(unsafe_op_in_unsafe_fn)]
 
@@ -100,6 +101,16 @@ pub trait Model: Default + Clone + Serialize + DeserializeOwned + Send + Sync + 
 
     /// Brings the outputs up to date with the parameters and inputs at `time`.
     fn calculate(&mut self, time: f64, phase: Phase, log: &mut Log) -> Outcome<Self::Error>;
+
+    /// Tunable parameters were set in step mode: `changed` names them (table order, each
+    /// once), their new values already in `self`. The layer calls it once, at the next
+    /// calculation (the next output read or fmi2DoStep, whichever comes first, at `time`),
+    /// before `calculate`, so the model reacts at that communication point. By default
+    /// nothing happens.
+    fn tuned(&mut self, time: f64, changed: &[&'static str], log: &mut Log) -> Outcome<Self::Error> {
+        let _ = (time, changed, log);
+        Ok(())
+    }
 
     /// Advances from `time` to `time + h`, the inputs held. The layer calls `calculate`
     /// for `time` first, so the outputs and anything it computed are current.

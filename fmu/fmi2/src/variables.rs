@@ -10,6 +10,8 @@ use crate::Model;
 pub type Getter<M, T> = Box<dyn Fn(&M) -> T + Send + Sync>;
 /// Writes a variable of type `T`, or says why the value is refused.
 pub type Setter<M, T> = Box<dyn Fn(&mut M, T) -> Result<(), <M as Model>::Error> + Send + Sync>;
+/// Writes a String variable from text the layer copied out of the importer's buffer.
+pub type TextSetter<M> = Box<dyn Fn(&mut M, &str) -> Result<(), <M as Model>::Error> + Send + Sync>;
 
 /// How a variable is read and written; `set` is `None` for outputs.
 pub enum Access<M: Model> {
@@ -27,13 +29,22 @@ pub enum Access<M: Model> {
         min: Option<i32>,
         max: Option<i32>,
     },
+    /// Text, read as an owned string (the layer keeps what fmi2GetString hands out).
+    String {
+        get: Getter<M, String>,
+        set: Option<TextSetter<M>>,
+    },
 }
 
 /// The role of a variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Role {
-    /// Set before initialization ends (causality parameter, variability fixed).
-    Parameter,
+    /// Set before initialization ends (causality parameter, variability fixed) or, if
+    /// `tunable`, also between steps (variability tunable; the model hears of it through
+    /// `Model::tuned`).
+    Parameter {
+        tunable: bool,
+    },
     Input,
     /// Calculated; `feedthrough`: depends on the inputs at the same communication point;
     /// `discrete`: changes only at initialization or events.
@@ -122,6 +133,16 @@ impl Declared {
         let unit = (!unit.is_empty()).then_some(unit);
         self.with(Access::Real { get: Box::new(get), set: None, unit, display_unit: None, min: None, max: None })
     }
+    /// A String parameter or input; the setter gets the text (UTF-8, copied) and may
+    /// refuse it.
+    pub fn text<M: Model>(
+        self,
+        get: impl Fn(&M) -> String + Send + Sync + 'static,
+        set: impl Fn(&mut M, &str) -> Result<(), M::Error> + Send + Sync + 'static,
+    ) -> Variable<M> {
+        self.settable("set");
+        self.with(Access::String { get: Box::new(get), set: Some(Box::new(set)) })
+    }
     /// An Integer output.
     pub fn integer_output<M: Model>(self, get: impl Fn(&M) -> i32 + Send + Sync + 'static) -> Variable<M> {
         self.readonly();
@@ -131,7 +152,7 @@ impl Declared {
 
 impl<M: Model> Variable<M> {
     pub fn parameter(name: &'static str, description: impl Into<String>) -> Declared {
-        Declared { name, description: description.into(), role: Role::Parameter }
+        Declared { name, description: description.into(), role: Role::Parameter { tunable: false } }
     }
     pub fn input(name: &'static str, description: impl Into<String>) -> Declared {
         Declared { name, description: description.into(), role: Role::Input }
@@ -146,6 +167,14 @@ impl<M: Model> Variable<M> {
             Role::Output { feedthrough, discrete } => (feedthrough, discrete),
             _ => panic!("variable '{}': only outputs can be {what}", self.name),
         }
+    }
+    /// The parameter may also be set between steps (variability tunable).
+    pub fn tunable(mut self) -> Self {
+        match &mut self.role {
+            Role::Parameter { tunable } => *tunable = true,
+            _ => panic!("variable '{}': only parameters can be tunable", self.name),
+        }
+        self
     }
     /// The output depends directly on the inputs (direct feedthrough).
     pub fn feedthrough(mut self) -> Self {
@@ -169,6 +198,7 @@ impl<M: Model> Variable<M> {
         match &mut self.access {
             Access::Real { min, max, .. } => (*min, *max) = (lo, hi),
             Access::Integer { .. } => panic!("variable '{}': Real bounds on an Integer; use range", self.name),
+            Access::String { .. } => panic!("variable '{}': bounds on a String", self.name),
         }
         self
     }
@@ -177,6 +207,7 @@ impl<M: Model> Variable<M> {
         match &mut self.access {
             Access::Integer { min, max, .. } => (*min, *max) = (Some(lo), Some(hi)),
             Access::Real { .. } => panic!("variable '{}': an Integer range on a Real; use bounds", self.name),
+            Access::String { .. } => panic!("variable '{}': a range on a String", self.name),
         }
         self
     }
@@ -185,13 +216,14 @@ impl<M: Model> Variable<M> {
         match self.access {
             Access::Real { .. } => "Real",
             Access::Integer { .. } => "Integer",
+            Access::String { .. } => "String",
         }
     }
 
     pub fn unit(&self) -> Option<&'static str> {
         match self.access {
             Access::Real { unit, .. } => unit,
-            Access::Integer { .. } => None,
+            Access::Integer { .. } | Access::String { .. } => None,
         }
     }
 }

@@ -8,8 +8,10 @@ use serde::{Deserialize, Serialize};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::ptr;
 
-/// y = gain * u; `steps` counts steps; `energy` sums y^2 h over the steps (a state
-/// output, set by the step); u = 13 makes a step panic.
+/// y = gain * u + offset; `steps` counts steps; `energy` sums y^2 h over the steps (a
+/// state output, set by the step); u = 13 makes a step panic. `label` (fixed) and `note`
+/// (tunable) are texts, "bad" refused; `offset` is tunable; `tunings` counts the calls of
+/// `tuned`, which logs the names it hears.
 #[derive(Clone, Default, Serialize, Deserialize)]
 struct Toy {
     gain: f64,
@@ -18,6 +20,20 @@ struct Toy {
     y: f64,
     steps: i32,
     energy: f64,
+    label: String,
+    note: String,
+    offset: f64,
+    tunings: i32,
+}
+
+fn text(field: fn(&mut Toy) -> &mut String) -> impl Fn(&mut Toy, &str) -> Result<(), String> {
+    move |m, text| match text {
+        "bad" => Err("'bad' is refused".into()),
+        _ => {
+            *field(m) = text.to_string();
+            Ok(())
+        }
+    }
 }
 
 impl Model for Toy {
@@ -53,6 +69,10 @@ impl Model for Toy {
             V::output("y", "gain * u").real_output("m", |m: &Toy| m.y).feedthrough(),
             V::output("steps", "steps taken").integer_output(|m: &Toy| m.steps).discrete(),
             V::output("energy", "sum of y^2 h").real_output("m", |m: &Toy| m.energy),
+            V::parameter("label", "a fixed text").text(|m: &Toy| m.label.clone(), text(|m| &mut m.label)),
+            V::parameter("note", "a tunable text").text(|m: &Toy| m.note.clone(), text(|m| &mut m.note)).tunable(),
+            V::parameter("offset", "added to y").real("m", |m: &Toy| m.offset, |m, v| m.offset = v).tunable(),
+            V::output("tunings", "calls of tuned").integer_output(|m: &Toy| m.tunings),
         ]
     }
     fn exit_initialization(&mut self, _start: f64, log: &mut Log) -> Outcome<String> {
@@ -60,7 +80,12 @@ impl Model for Toy {
         Ok(())
     }
     fn calculate(&mut self, _time: f64, _phase: Phase, _log: &mut Log) -> Outcome<String> {
-        self.y = self.gain * self.u;
+        self.y = self.gain * self.u + self.offset;
+        Ok(())
+    }
+    fn tuned(&mut self, time: f64, changed: &[&'static str], log: &mut Log) -> Outcome<String> {
+        self.tunings += 1;
+        log.event(format_args!("tuned {changed:?} at {time}"));
         Ok(())
     }
     fn do_step(&mut self, _time: f64, h: f64, log: &mut Log) -> Outcome<String> {
@@ -401,6 +426,9 @@ misuse!(bounds_on_an_integer, "Real bounds on an Integer", {
 misuse!(a_setter_on_an_output, "an output cannot be set", {
     V::output("y", "").real("m", |m: &Toy| m.y, |m, v| m.y = v)
 });
+misuse!(a_tunable_input, "only parameters can be tunable", {
+    V::input("u", "").real("m", |m: &Toy| m.u, |m, v| m.u = v).tunable()
+});
 misuse!(display_unit_without_unit, "a display unit needs a Real with a unit", {
     V::output("y", "").real_output("", |m: &Toy| m.y).display_unit("deg")
 });
@@ -561,4 +589,163 @@ fn a_state_recording_a_fatal_error_is_refused() {
         assert!(refused > 0);
         api::free_instance::<Toy>(c);
     }
+}
+
+/// Value references of the texts, the tunable offset and the tunings count.
+const LABEL: u32 = 6;
+const NOTE: u32 = 7;
+const OFFSET: u32 = 8;
+const TUNINGS: u32 = 9;
+
+unsafe fn set_text(c: fmi2Component, vr: u32, text: &CStr) -> fmi2Status {
+    api::set_string::<Toy>(c, &vr, 1, &text.as_ptr())
+}
+
+/// The texts of `vrs`, copied out.
+unsafe fn get_texts(c: fmi2Component, vrs: &[u32]) -> (fmi2Status, Vec<String>) {
+    let mut out = vec![ptr::null(); vrs.len()];
+    let status = api::get_string::<Toy>(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr());
+    (
+        status,
+        out.iter()
+            .map(|&p| if p.is_null() { String::new() } else { CStr::from_ptr(p).to_str().unwrap().into() })
+            .collect(),
+    )
+}
+
+unsafe fn get_integer(c: fmi2Component, vr: u32) -> i32 {
+    let mut v = -1;
+    assert_eq!(api::get_integer::<Toy>(c, &vr, 1, &mut v), fmi2OK);
+    v
+}
+
+#[test]
+fn texts_are_copied_in_and_read_back_from_the_instance() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        let c = instance(&cb, false);
+        let mut buffer = CString::new("1,2,90,10; 3,4,0,20 \u{e9}").unwrap();
+        assert_eq!(set_text(c, LABEL, &buffer), fmi2OK);
+        buffer = CString::new("overwritten").unwrap(); // the master's buffer is not kept
+        assert_eq!(set_text(c, NOTE, &buffer), fmi2OK);
+        api::enter_initialization_mode::<Toy>(c);
+        let vrs = [LABEL, NOTE];
+        let mut out = [ptr::null(); 2];
+        assert_eq!(api::get_string::<Toy>(c, vrs.as_ptr(), 2, out.as_mut_ptr()), fmi2OK);
+        // the pointers stay valid after the call, through other calls, until the next fmi2GetString
+        assert_eq!(set_real(c, 2, 1.0), fmi2OK);
+        assert_eq!(get_real(c, 3), (fmi2OK, 0.0));
+        assert_eq!(CStr::from_ptr(out[0]).to_str().unwrap(), "1,2,90,10; 3,4,0,20 \u{e9}");
+        assert_eq!(CStr::from_ptr(out[1]).to_str().unwrap(), "overwritten");
+        assert_eq!(set_text(c, NOTE, c""), fmi2OK);
+        assert_eq!(get_texts(c, &[NOTE, LABEL]).1, ["", "1,2,90,10; 3,4,0,20 \u{e9}"]);
+        assert_eq!(set_text(c, LABEL, c"bad"), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "fmi2SetString: 'label': 'bad' is refused"));
+        api::reset::<Toy>(c);
+        api::enter_initialization_mode::<Toy>(c);
+        assert_eq!(get_texts(c, &[LABEL]), (fmi2OK, vec![String::new()]), "reset: the start text");
+        assert_eq!(get_texts(c, &[OFFSET]).0, fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "value reference 8 is Real 'offset', not a String variable"));
+        api::reset::<Toy>(c);
+        assert_eq!(set_text(c, 2, c"1"), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "value reference 2 is Real 'u', not a String variable"));
+        api::free_instance::<Toy>(c);
+    }
+}
+
+#[test]
+fn null_and_invalid_utf8_texts_are_errors_naming_the_variable() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        let c = instance(&cb, false);
+        assert_eq!(api::set_string::<Toy>(c, &LABEL, 1, &ptr::null()), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "fmi2SetString: 'label': the text is a null pointer"));
+        api::reset::<Toy>(c);
+        let invalid = [b'a' as c_char, 0xff_u8 as c_char, 0];
+        assert_eq!(api::set_string::<Toy>(c, &NOTE, 1, &invalid.as_ptr()), fmi2Error);
+        assert!(
+            rec.contains(fmi2Error, "logStatusError", "fmi2SetString: 'note': the text is not UTF-8 (from byte 1)"),
+            "{:?}",
+            rec.messages
+        );
+        api::reset::<Toy>(c);
+        assert_eq!(api::set_string::<Toy>(c, &LABEL, 1, ptr::null()), fmi2Error, "a null array");
+        api::reset::<Toy>(c);
+        api::enter_initialization_mode::<Toy>(c);
+        assert_eq!(get_texts(c, &[LABEL, NOTE]), (fmi2OK, vec![String::new(), String::new()]), "nothing was taken");
+        api::free_instance::<Toy>(c);
+    }
+}
+
+#[test]
+fn tunable_parameters_change_between_steps_and_the_model_hears_once() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        let c = instance(&cb, true);
+        assert_eq!(set_real(c, OFFSET, 0.5), fmi2OK, "before initialization ends: not a tuning");
+        assert_eq!(set_real(c, 0, 2.0), fmi2OK);
+        api::enter_initialization_mode::<Toy>(c);
+        assert_eq!(set_real(c, 2, 3.0), fmi2OK);
+        api::exit_initialization_mode::<Toy>(c);
+        assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), fmi2OK);
+        assert_eq!(get_integer(c, TUNINGS), 0);
+        assert_eq!(set_real(c, OFFSET, 1.0), fmi2OK);
+        assert_eq!(set_text(c, NOTE, c"later"), fmi2OK);
+        assert_eq!(set_real(c, OFFSET, 2.0), fmi2OK);
+        assert_eq!(get_real(c, 3), (fmi2OK, 8.0), "y = 2 * 3 + 2 at once");
+        assert!(rec.contains(fmi2OK, "logEvents", r#"tuned ["note", "offset"] at 0.1"#), "{:?}", rec.messages);
+        assert_eq!(get_integer(c, TUNINGS), 1, "told once, in table order");
+        assert_eq!(api::do_step::<Toy>(c, 0.1, 0.1, 1), fmi2OK);
+        assert_eq!(get_integer(c, TUNINGS), 1, "a step without a change tells nothing");
+        assert_eq!(set_text(c, NOTE, c"again"), fmi2OK);
+        assert_eq!(api::do_step::<Toy>(c, 0.2, 0.1, 1), fmi2OK, "told at the step when no output was read");
+        assert_eq!(get_integer(c, TUNINGS), 2);
+        assert_eq!(set_text(c, LABEL, c"fixed"), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "fmi2SetString: parameter 'label' is fixed"));
+        api::reset::<Toy>(c);
+        let c2 = initialized(&cb, false);
+        assert_eq!(set_real(c2, 0, 1.0), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "fmi2SetReal: parameter 'gain' is fixed"));
+        api::free_instance::<Toy>(c);
+        api::free_instance::<Toy>(c2);
+    }
+}
+
+#[test]
+fn fmu_state_keeps_texts_and_untold_tunings() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        let c = instance(&cb, false);
+        assert_eq!(set_text(c, LABEL, c"saved label"), fmi2OK);
+        api::enter_initialization_mode::<Toy>(c);
+        api::exit_initialization_mode::<Toy>(c);
+        assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), fmi2OK);
+        assert_eq!(set_text(c, NOTE, c"saved note"), fmi2OK);
+        assert_eq!(set_real(c, OFFSET, 1.0), fmi2OK);
+        let bytes = serialized(c); // the tuning not yet told
+        assert_eq!(get_integer(c, TUNINGS), 1);
+        assert_eq!(set_text(c, NOTE, c"changed"), fmi2OK);
+        let mut restored: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(api::deserialize_fmu_state::<Toy>(c, bytes.as_ptr(), bytes.len(), &mut restored), fmi2OK);
+        assert_eq!(api::set_fmu_state::<Toy>(c, restored), fmi2OK);
+        assert_eq!(get_texts(c, &[LABEL, NOTE]), (fmi2OK, vec!["saved label".into(), "saved note".into()]));
+        assert_eq!(get_integer(c, TUNINGS), 1, "the restored state tells its tuning again");
+        assert_eq!(get_real(c, 3), (fmi2OK, 1.0));
+        api::free_fmu_state::<Toy>(c, &mut restored);
+        api::free_instance::<Toy>(c);
+    }
+}
+
+#[test]
+fn the_description_declares_texts_and_tunable_parameters() {
+    let definition = definition().unwrap();
+    let xml = definition.xml();
+    assert!(xml.contains(r#"<ScalarVariable name="label" valueReference="6" description="a fixed text" causality="parameter" variability="fixed" initial="exact">"#), "{xml}");
+    assert!(xml.contains(r#"<String start=""/>"#));
+    assert!(xml.contains(r#"<ScalarVariable name="note" valueReference="7" description="a tunable text" causality="parameter" variability="tunable" initial="exact">"#));
+    assert!(xml.contains(r#"<ScalarVariable name="offset" valueReference="8" description="added to y" causality="parameter" variability="tunable" initial="exact">"#));
 }
