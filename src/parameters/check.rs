@@ -28,7 +28,9 @@ impl<S> Param<S> {
                 set(s, self.parameter.check(value)?);
                 Ok(())
             }
-            Access::Choice { .. } | Access::Integer { .. } => Err(Error::NotReal { parameter: self.parameter }),
+            Access::Choice { .. } | Access::Integer { .. } | Access::Text { .. } => {
+                Err(Error::NotReal { parameter: self.parameter })
+            }
         }
     }
 
@@ -37,7 +39,7 @@ impl<S> Param<S> {
         let invalid = Error::InvalidOption { parameter: self.parameter, value: code.into() };
         match self.access {
             Access::Choice { set, .. } => set(s, code).ok_or(invalid),
-            Access::Real { .. } | Access::Integer { .. } => Err(invalid),
+            Access::Real { .. } | Access::Integer { .. } | Access::Text { .. } => Err(invalid),
         }
     }
 
@@ -52,6 +54,16 @@ impl<S> Param<S> {
         }
     }
 
+    /// Sets a text parameter from its text (`parameters::course`); a bad entry changes nothing.
+    pub fn set_text(&self, s: &mut S, text: &str) -> Result<(), Error> {
+        match self.access {
+            Access::Text { set, .. } => {
+                set(s, text).map_err(|entry| Error::InvalidEntry { parameter: self.parameter, entry })
+            }
+            _ => Err(Error::NotText { parameter: self.parameter }),
+        }
+    }
+
     /// Sets the parameter from text, as the command line gives it.
     pub fn parse(&self, s: &mut S, text: &str) -> Result<(), Error> {
         let not_a_number = || Error::NotANumber { parameter: self.parameter, text: text.to_string() };
@@ -59,6 +71,7 @@ impl<S> Param<S> {
             Access::Real { .. } => self.set_real(s, text.trim().parse().map_err(|_| not_a_number())?),
             Access::Choice { .. } => self.set_code(s, text.trim().parse().map_err(|_| not_a_number())?),
             Access::Integer { .. } => self.set_integer(s, text.trim().parse().map_err(|_| not_a_number())?),
+            Access::Text { .. } => self.set_text(s, text),
         }
     }
 
@@ -71,6 +84,9 @@ impl<S> Param<S> {
                 Kind::Integer { min, max } if (min..=max).contains(&get(s)) => Ok(()),
                 _ => Err(Error::InvalidParameter { parameter: self.parameter, value: get(s).into() }),
             },
+            Access::Text { check, .. } => {
+                check(s).map_err(|entry| Error::InvalidEntry { parameter: self.parameter, entry })
+            }
         }
     }
 }
@@ -121,6 +137,7 @@ pub fn simulate(scenario: &Scenario) -> Result<Outcome, Error> {
 mod tests {
     use super::*;
     use crate::control::controller::ControllerKind;
+    use crate::parameters::table::Value;
     use crate::robot::plant::{Disturbance, Unicycle};
 
     #[test]
@@ -144,6 +161,27 @@ mod tests {
         );
         config.l = f64::NAN;
         assert!(matches!(validate(REGULATOR, &config), Err(Error::InvalidParameter { parameter: Parameter::L, .. })));
+    }
+
+    #[test]
+    fn text_parameters_set_check_and_name_a_bad_entry() {
+        let mut config = Config::default();
+        let waypoints = REGULATOR.iter().find(|p| p.parameter == Parameter::Waypoints).unwrap();
+        assert_eq!(waypoints.value(&config), Value::Text(String::new()));
+        waypoints.parse(&mut config, "1,2,90,10;").unwrap();
+        assert_eq!(waypoints.value(&config), Value::Text("1,2,90,10".into()));
+        let e = waypoints.set_text(&mut config, "1,2,90,10; 1,2,x,5").unwrap_err();
+        assert_eq!(e.to_string(), "waypoints entry 2 ('1,2,x,5'): theta_deg 'x' is not a number");
+        assert_eq!(config.course.waypoints.len(), 1, "a refused text changes nothing");
+        assert_eq!(waypoints.set_real(&mut config, 1.0), Err(Error::NotReal { parameter: Parameter::Waypoints }));
+        let radius = REGULATOR.iter().find(|p| p.parameter == Parameter::RobotRadius).unwrap();
+        assert!(radius.set_real(&mut config, -0.1).is_err());
+        assert_eq!(radius.set_text(&mut config, "1"), Err(Error::NotText { parameter: Parameter::RobotRadius }));
+        config.course.obstacles.push(crate::planning::course::Obstacle { centre: Default::default(), radius: 0.0 });
+        assert_eq!(
+            validate(REGULATOR, &config).unwrap_err().to_string(),
+            "obstacles entry 1 ('0,0,0'): r = 0: it must be a number in (0, 1e6] m"
+        );
     }
 
     #[test]

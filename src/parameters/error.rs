@@ -3,6 +3,7 @@
 //! change.
 
 use crate::parameters::codes::describe;
+use crate::parameters::course::Entry;
 use crate::parameters::table::{Kind, Parameter};
 use crate::planning::error::Error as PlanError;
 use std::fmt;
@@ -18,6 +19,10 @@ pub enum Error {
     NotReal { parameter: Parameter },
     /// Text that does not parse as the parameter's value.
     NotANumber { parameter: Parameter, text: String },
+    /// A bad entry of a text parameter.
+    InvalidEntry { parameter: Parameter, entry: Entry },
+    /// A number given to a text parameter, or text to a number.
+    NotText { parameter: Parameter },
     /// The run's stop time is not after its start time.
     EmptyRun { start_time: f64, stop_time: f64 },
     /// No plan could be made.
@@ -39,7 +44,7 @@ impl fmt::Display for Error {
             Error::InvalidOption { parameter, value } => {
                 let allowed = match parameter.kind() {
                     Kind::Choice { choices } => describe(choices),
-                    Kind::Real { .. } | Kind::Integer { .. } => "numbers, not codes".into(),
+                    Kind::Real { .. } | Kind::Integer { .. } | Kind::Text { .. } => "numbers, not codes".into(),
                 };
                 write!(f, "invalid option {} = {value}: allowed are {allowed}", parameter.name())
             }
@@ -47,10 +52,15 @@ impl fmt::Display for Error {
                 Kind::Integer { .. } => {
                     write!(f, "{} is an integer: set it as one, not as a real number", parameter.name())
                 }
+                Kind::Text { .. } => write!(f, "{} is a text: set it as a String", parameter.name()),
                 _ => write!(f, "{} is an enumeration: set it by its code, not a real number", parameter.name()),
             },
             Error::NotANumber { parameter, ref text } => {
                 write!(f, "{} = '{text}' is not a number", parameter.name())
+            }
+            Error::InvalidEntry { parameter, ref entry } => write!(f, "{} {entry}", parameter.name()),
+            Error::NotText { parameter } => {
+                write!(f, "{} is a number: set it as one, not as a text", parameter.name())
             }
             Error::EmptyRun { start_time, stop_time } => {
                 write!(f, "the stop time {stop_time} s must be after the start time {start_time} s")

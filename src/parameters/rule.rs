@@ -67,6 +67,10 @@ impl Rule {
     pub const TIME: Rule = Rule::closed(-1e9, 1e9);
     pub const DURATION: Rule = Rule::closed(0.0, 1e9);
     pub const STEP: Rule = Rule { min: 0.0, max: 1e6, min_open: true, max_open: false };
+    /// The radius of the robot's circle (m); 0 is a point.
+    pub const ROBOT_RADIUS: Rule = Rule::closed(0.0, 1e3);
+    /// An obstacle's radius (m).
+    pub const OBSTACLE_RADIUS: Rule = Rule { min: 0.0, max: 1e6, min_open: true, max_open: false };
 
     pub fn admits(self, value: f64) -> bool {
         let above = if self.min_open { value > self.min } else { value >= self.min };

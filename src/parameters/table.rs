@@ -7,7 +7,9 @@ use crate::control::controller::ControllerKind;
 use crate::control::identification::Identification;
 use crate::numerics::geometry::Pose;
 use crate::parameters::codes::{describe, Enumeration};
+use crate::parameters::course::{Entry, Text};
 use crate::parameters::rule::Rule;
+use crate::planning::course::{Obstacle, Waypoint};
 use crate::planning::options::{DirectionMode, PlannerKind, Target};
 use crate::planning::reference::TimeLaw;
 use crate::robot::plant::Unicycle;
@@ -32,22 +34,43 @@ pub enum Kind {
         min: i32,
         max: i32,
     },
+    /// Text: entries of the shape `format` ("x,y,r") separated by ';' (`course`).
+    Text {
+        format: &'static str,
+    },
 }
 
 /// How a table entry reads and writes its value in the group's struct `S`.
 pub enum Access<S> {
-    Real { get: fn(&S) -> f64, set: fn(&mut S, f64) },
-    Choice { get: fn(&S) -> i32, set: fn(&mut S, i32) -> Option<()> },
-    Integer { get: fn(&S) -> i32, set: fn(&mut S, i32) },
+    Real {
+        get: fn(&S) -> f64,
+        set: fn(&mut S, f64),
+    },
+    Choice {
+        get: fn(&S) -> i32,
+        set: fn(&mut S, i32) -> Option<()>,
+    },
+    Integer {
+        get: fn(&S) -> i32,
+        set: fn(&mut S, i32),
+    },
+    /// `get` gives the canonical text, `set` parses it, `check` checks a value made in code.
+    Text {
+        get: fn(&S) -> String,
+        set: fn(&mut S, &str) -> Result<(), Entry>,
+        check: fn(&S) -> Result<(), Entry>,
+    },
 }
 
 /// A parameter's value as `Param::value` reads it.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Value {
     Real(f64),
     /// An enumeration's code.
     Code(i32),
     Integer(i32),
+    /// The canonical text.
+    Text(String),
 }
 
 /// A parameter and where it lives in `S`.
@@ -63,6 +86,7 @@ impl<S> Param<S> {
             Access::Real { get, .. } => Value::Real(get(s)),
             Access::Choice { get, .. } => Value::Code(get(s)),
             Access::Integer { get, .. } => Value::Integer(get(s)),
+            Access::Text { get, .. } => Value::Text(get(s)),
         }
     }
 }
@@ -80,6 +104,9 @@ macro_rules! kind {
     (integer($min:expr, $max:expr)) => {
         Kind::Integer { min: $min, max: $max }
     };
+    (text($ty:ty)) => {
+        Kind::Text { format: <$ty as Text>::FORMAT }
+    };
 }
 
 macro_rules! access {
@@ -94,6 +121,13 @@ macro_rules! access {
     };
     ($s:ty, integer $($field:ident).+) => {
         Access::Integer { get: |s: &$s| s.$($field).+, set: |s: &mut $s, v| s.$($field).+ = v }
+    };
+    ($s:ty, text $($field:ident).+) => {
+        Access::Text {
+            get: |s: &$s| s.$($field).+.format(),
+            set: |s: &mut $s, text| Ok(s.$($field).+ = Text::parse(text)?),
+            check: |s: &$s| s.$($field).+.check(),
+        }
     };
 }
 
@@ -196,6 +230,12 @@ parameters! {
         Identify "identify": choice(Identification) = identify,
             "Identify the point the vehicle turns about and its omega gain, and track with them once significant \
              (heading-exact planner)";
+        Waypoints "waypoints": text(Vec<Waypoint>) = course.waypoints,
+            "Poses to reach at their times before the goal (m, m, deg, absolute s), empty = none";
+        Obstacles "obstacles": text(Vec<Obstacle>) = course.obstacles,
+            "Round obstacles the robot's circle keeps clear of (centre m, radius m), empty = none";
+        RobotRadius "robot_radius": real("m", ROBOT_RADIUS) = course.robot_radius,
+            "Radius of the robot's circle about the axle centre, for the obstacles, 0 = a point";
     }
     /// The measured pose PoseRegulator plans from and tracks with (its inputs).
     MEASURED_POSE: Pose {
@@ -275,11 +315,14 @@ impl Parameter {
             Kind::Choice { choices } => Some(describe(choices)),
             Kind::Real { unit, display_unit, rule } => rule.has_open_bound().then(|| rule.interval(unit, display_unit)),
             Kind::Integer { .. } => None,
+            Kind::Text { format } => Some(format!("\"{format}; ...\"")),
         };
         match (meaning.is_empty(), range) {
             (_, None) => meaning.to_string(),
             (true, Some(range)) => range,
-            (false, Some(range)) if matches!(self.kind(), Kind::Choice { .. }) => format!("{meaning}: {range}"),
+            (false, Some(range)) if matches!(self.kind(), Kind::Choice { .. } | Kind::Text { .. }) => {
+                format!("{meaning}: {range}")
+            }
             (false, Some(range)) => format!("{meaning}, {range}"),
         }
     }
@@ -288,7 +331,7 @@ impl Parameter {
     pub fn rule(self) -> Option<Rule> {
         match self.kind() {
             Kind::Real { rule, .. } => Some(rule),
-            Kind::Choice { .. } | Kind::Integer { .. } => None,
+            Kind::Choice { .. } | Kind::Integer { .. } | Kind::Text { .. } => None,
         }
     }
 
@@ -298,6 +341,7 @@ impl Parameter {
             Kind::Real { unit, display_unit, rule } => format!("a number in {}", rule.interval(unit, display_unit)),
             Kind::Choice { choices } => format!("one of {}", describe(choices)),
             Kind::Integer { min, max } => format!("an integer in [{min}, {max}]"),
+            Kind::Text { format } => format!("text of entries {format} separated by ';'"),
         }
     }
 }
