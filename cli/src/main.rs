@@ -58,7 +58,8 @@ Unicycle parameters: {}
 Sensor parameters (the pose the regulator gets; the default is exact): {}
 Run: {} push=start:duration:vx:vy (repeatable)
 A name both FMUs have ({}) sets both; regulator.NAME or plant.NAME sets one.
-Angles in rad; enumerations by code. `plan` prints the candidates and the choice as JSON;
+Angles in rad; enumerations by code. Texts (waypoints, obstacles) hold entries separated
+by ';', which a shell must not see: quote the argument, 'waypoints=1,2,90,10; 2,0,0,20'. `plan` prints the candidates and the choice as JSON;
 `simulate` prints a JSON summary and, with --csv, writes the sampled trajectory;
 `parameters` prints every parameter with its unit, rule and default as JSON;
 `cases` prints the runs of the accuracy suite's first PAIRS pairs with their parameters.",
@@ -188,7 +189,12 @@ fn parameters_json() -> Value {
                 v["min"] = json!(min);
                 v["max"] = json!(max);
             }
+            Kind::Text { format } => {
+                v["type"] = "String".into();
+                v["format"] = json!(format);
+            }
         }
+        v["tunable"] = json!(p.tunable());
         v
     };
     fn table<S>(scope: &str, t: &[Param<S>], s: &S, entry: &dyn Fn(&str, Parameter, Value) -> Value) -> Vec<Value> {

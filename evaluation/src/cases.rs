@@ -7,11 +7,12 @@ use posereg::parameters::table::{Param, Value as ParamValue, PLANT, REGULATOR, R
 use posereg::{simulate, Enumeration};
 use serde_json::{json, Value};
 
-/// The value `p` reads in `s`: a number, an enumeration's code or an integer.
+/// The value `p` reads in `s`: a number, an enumeration's code, an integer or a text.
 pub fn value<S>(p: &Param<S>, s: &S) -> Value {
     match p.value(s) {
         ParamValue::Real(x) => json!(x),
         ParamValue::Code(c) | ParamValue::Integer(c) => json!(c),
+        ParamValue::Text(text) => json!(text),
     }
 }
 

@@ -28,9 +28,10 @@ pub fn markdown_rows<S>(table: &[Param<S>], s: &S) -> String {
             (_, &Access::Choice { get, .. } | &Access::Integer { get, .. }) => {
                 ("Integer", String::new(), get(s).to_string())
             }
-            (Kind::Choice { .. } | Kind::Integer { .. }, &Access::Real { get, .. }) => {
+            (Kind::Choice { .. } | Kind::Integer { .. } | Kind::Text { .. }, &Access::Real { get, .. }) => {
                 ("Real", String::new(), number(get(s)))
             }
+            (_, &Access::Text { get, .. }) => ("String", String::new(), format!("\"{}\"", get(s))),
         };
         let admitted = parameter.admitted();
         let admitted = admitted.strip_prefix("a number in ").unwrap_or(&admitted);

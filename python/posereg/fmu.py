@@ -50,17 +50,25 @@ class Slave:
         return (fmi2ValueReference * len(names))(*(self.variables[n].valueReference for n in names))
 
     def set(self, **values):
+        """Sets each variable as its type says: a String (fmi2SetString, e.g. `waypoints`)
+        from its text, an Integer or a Real from a number."""
         for name, value in values.items():
             v = self.variables[name]
-            if v.type == "Integer":
+            if v.type == "String":
+                self.fmu.setString([v.valueReference], [str(value)])
+            elif v.type == "Integer":
                 self.fmu.setInteger([v.valueReference], [int(value)])
             else:
                 self.fmu.setReal([v.valueReference], [float(value)])
 
     def get(self, *names):
+        """The values of `names`: a String's text (decoded), a number otherwise."""
         out = []
         for name in names:
             v = self.variables[name]
+            if v.type == "String":
+                out.append(self.fmu.getString([v.valueReference])[0].decode())
+                continue
             get = self.fmu.getInteger if v.type == "Integer" else self.fmu.getReal
             out.append(get([v.valueReference])[0])
         return out

@@ -39,7 +39,8 @@ class Push:
 
 @dataclass
 class Run:
-    """A closed-loop scenario: parameters by FMU variable name."""
+    """A closed-loop scenario: parameters by FMU variable name; a String parameter's value is its text
+    (`regulator={"waypoints": "1,2,90,10; 2,0,0,20", "obstacles": "1,1,0.2"}`)."""
     regulator: dict = field(default_factory=dict)
     plant: dict = field(default_factory=dict)
     step: float = 0.01

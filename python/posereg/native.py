@@ -10,7 +10,8 @@ from posereg.master import Run
 
 def arguments(run: Run):
     """The CLI's arguments for `run`, each FMU's by its component's name (some names,
-    such as v_max and wheel_radius, two FMUs have)."""
+    such as v_max and wheel_radius, two FMUs have); a text (waypoints, obstacles) is one
+    argument as it stands, as no shell sees it."""
     args = []
     for component, values in (("regulator", run.regulator), ("plant", run.plant), ("sensor", run.sensor or {})):
         args += [f"{component}.{k}={v}" for k, v in values.items()]

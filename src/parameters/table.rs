@@ -231,9 +231,9 @@ parameters! {
             "Identify the point the vehicle turns about and its omega gain, and track with them once significant \
              (heading-exact planner)";
         Waypoints "waypoints": text(Vec<Waypoint>) = course.waypoints,
-            "Poses to reach at their times before the goal (m, m, deg, absolute s), empty = none";
+            "Poses to reach at their times before the goal (m, m, deg, absolute s; empty = none)";
         Obstacles "obstacles": text(Vec<Obstacle>) = course.obstacles,
-            "Round obstacles the robot's circle keeps clear of (centre m, radius m), empty = none";
+            "Round obstacles the robot's circle keeps clear of (centre m, radius m; empty = none)";
         RobotRadius "robot_radius": real("m", ROBOT_RADIUS) = course.robot_radius,
             "Radius of the robot's circle about the axle centre, for the obstacles, 0 = a point";
     }
@@ -307,7 +307,18 @@ parameters! {
     }
 }
 
+/// The parameters that may also change between steps (FMI variability tunable): a model
+/// that has one hears of its changes (`fmi2_export::Model::tuned`) and must react. None
+/// yet: the goal's (x_goal, y_goal, theta_goal, tau) join once PoseRegulator replans on a
+/// change (`Regulator::retarget`).
+pub const TUNABLE: &[Parameter] = &[];
+
 impl Parameter {
+    /// Whether it may change between steps (`TUNABLE`).
+    pub fn tunable(self) -> bool {
+        TUNABLE.contains(&self)
+    }
+
     /// The description users read: the meaning, and the admitted choices or an open interval.
     pub fn description(self) -> String {
         let meaning = self.meaning();
@@ -367,6 +378,11 @@ mod tests {
         assert_eq!(Parameter::PhiStep.admitted(), "a number in [2, 90] deg");
         assert_eq!(Parameter::L.admitted(), "a number in [1e-4, 100] m");
         assert_eq!(Parameter::XGoal.admitted(), "a number in [-1e6, 1e6] m");
+        assert_eq!(
+            Parameter::Obstacles.description(),
+            "Round obstacles the robot's circle keeps clear of (centre m, radius m; empty = none): \"x,y,r; ...\""
+        );
+        assert_eq!(Parameter::Waypoints.admitted(), "text of entries x,y,theta_deg,t separated by ';'");
     }
 
     #[test]

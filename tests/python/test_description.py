@@ -128,9 +128,12 @@ def test_parameters_are_the_core_descriptors(path, scope):
     for d in expected:
         v = variables[d["name"]]
         assert (v.type, v.description) == (d["type"], d["description"]), d["name"]
-        number = float if d["type"] == "Real" else int
-        assert number(v.start) == d["default"], d["name"]
-        if d["type"] == "Real":
+        assert v.variability == ("tunable" if d["tunable"] else "fixed"), d["name"]
+        read = {"Real": float, "Integer": int, "String": str}[d["type"]]
+        assert read(v.start) == d["default"], d["name"]
+        if d["type"] == "String":
+            assert d["format"] in v.description, "a text's description gives its entries' shape"
+        elif d["type"] == "Real":
             assert (v.unit, v.displayUnit) == (d["unit"], d["display_unit"]), d["name"]
             for bound, value in (("min", v.min), ("max", v.max)):
                 assert (None if value is None else float(value)) == d[bound], (d["name"], bound)

@@ -291,3 +291,54 @@ def test_extreme_values_are_refused_where_they_are_set(capsys):
         fails(lambda: plant.set(**{name: value}), capsys, f"invalid parameter {name} =")
         plant.fmu.reset()
     plant.fmu.freeInstance()
+
+
+def test_text_parameters_are_set_read_back_canonical_and_fixed(capsys):
+    reg = Slave(REGULATOR, "reg")
+    reg.set(waypoints=" 1, 2 ,90,10 ;; 2,0,-45,2e1;", obstacles="", robot_radius=0.2)
+    reg.fmu.enterInitializationMode()
+    assert reg.get("waypoints", "obstacles", "robot_radius") == ["1,2,90,10; 2,0,-45,20", "", 0.2]
+    reg.set(obstacles="1.5,0.5,0.25")
+    assert reg.get("obstacles") == ["1.5,0.5,0.25"]
+    reg.fmu.freeInstance()
+    reg = initialized()
+    fails(lambda: reg.set(waypoints="1,2,90,10"), capsys, "fmi2SetString: parameter 'waypoints' is fixed")
+    reg.fmu.freeInstance()
+
+
+def test_bad_text_entries_are_named(capsys):
+    for name, text, message in [("waypoints", "1,2,90,10; 1,2,x,5", "waypoints entry 2 ('1,2,x,5'): theta_deg 'x' is "
+                                                                   "not a number"),
+                                ("waypoints", "1,2,3", "waypoints entry 1 ('1,2,3'): 3 fields where x,y,theta_deg,t "
+                                                       "has 4"),
+                                ("obstacles", "1,1,0", "obstacles entry 1 ('1,1,0'): r = 0: it must be a number in "
+                                                       "(0, 1e6] m")]:
+        reg = Slave(REGULATOR, "reg")
+        fails(lambda: reg.set(**{name: text}), capsys, f"[ERROR] fmi2SetString: '{name}': {message}")
+        reg.fmu.reset()
+        reg.fmu.enterInitializationMode()
+        assert reg.get(name) == [""], "the refused text was not taken"
+        reg.fmu.freeInstance()
+    reg = Slave(REGULATOR, "reg")
+    fails(lambda: reg.fmu.setString([reg.variables["kp"].valueReference], ["1"]), capsys,
+          "is Real 'kp', not a String variable")
+    reg.fmu.freeInstance()
+
+
+def test_fmu_state_round_trips_texts():
+    reg = Slave(REGULATOR, "reg")
+    reg.set(obstacles="5,5,0.5", waypoints="")
+    reg.fmu.setupExperiment(startTime=0.0, stopTime=32.0)
+    reg.fmu.enterInitializationMode()
+    reg.set(**START)
+    reg.fmu.exitInitializationMode()
+    steps(reg, 0.0, 20)
+    data = reg.fmu.serializeFMUstate(reg.fmu.getFMUstate())
+    reg.fmu.reset()
+    reg.fmu.enterInitializationMode()
+    assert reg.get("obstacles") == [""]
+    state = reg.fmu.deSerializeFMUstate(data)
+    reg.fmu.setFMUstate(state)
+    assert reg.get("obstacles", "waypoints") == ["5,5,0.5", ""]
+    reg.fmu.freeFMUstate(state)
+    reg.fmu.freeInstance()

@@ -40,6 +40,8 @@ struct ScalarVariable {
     real: Option<Attributes>,
     #[serde(rename = "Integer")]
     integer: Option<Attributes>,
+    #[serde(rename = "String")]
+    string: Option<Attributes>,
 }
 
 #[derive(Deserialize)]
@@ -95,9 +97,10 @@ pub fn index_html(xml: &str) -> Result<String> {
     let d: Description = quick_xml::de::from_str(xml).map_err(|e| format!("reading the model description: {e}"))?;
     let mut rows = String::new();
     for v in &d.variables.list {
-        let (kind, a) = match (&v.real, &v.integer) {
-            (Some(a), _) => ("Real", Some(a)),
-            (_, Some(a)) => ("Integer", Some(a)),
+        let (kind, a) = match (&v.real, &v.integer, &v.string) {
+            (Some(a), _, _) => ("Real", Some(a)),
+            (_, Some(a), _) => ("Integer", Some(a)),
+            (_, _, Some(a)) => ("String", Some(a)),
             _ => ("", None),
         };
         let field = |f: fn(&Attributes) -> &Option<String>| a.and_then(|a| f(a).clone()).unwrap_or_default();

@@ -72,15 +72,19 @@ struct Loop {
     sets: Vec<Set>,
 }
 
+/// The parameters of a group held in `s`; an empty text (every text's start value) is
+/// left out, as fmpy's simulate_ssp sets every other parameter as a number.
 fn parameters<S>(table: &[Param<S>], s: &S) -> Vec<Parameter> {
     table
         .iter()
-        .map(|p| Parameter {
-            name: p.parameter.name().to_string(),
-            value: match p.value(s) {
+        .filter_map(|p| {
+            let value = match p.value(s) {
                 table::Value::Real(value) => Value::Real { value },
                 table::Value::Code(value) | table::Value::Integer(value) => Value::Integer { value },
-            },
+                table::Value::Text(value) if value.is_empty() => return None,
+                table::Value::Text(value) => Value::String { value },
+            };
+            Some(Parameter { name: p.parameter.name().to_string(), value })
         })
         .collect()
 }

@@ -45,7 +45,8 @@ pub enum Causality {
 
 /// The FMI variables of a descriptor table whose struct `S` the model reaches through
 /// `part` / `part_mut`. Setters refuse what the rule refuses (also an open bound, which
-/// the description states and min/max cannot), with the core's error.
+/// the description states and min/max cannot, and a text's bad entry), with the core's
+/// error. A parameter the core marks tunable (`Parameter::tunable`) is tunable.
 pub fn variables<M, S, P, Q>(
     table: &'static [Param<S>],
     causality: Causality,
@@ -65,7 +66,7 @@ where
             Causality::Parameter => Variable::<M>::parameter(parameter.name(), parameter.description()),
             Causality::Input => Variable::<M>::input(parameter.name(), parameter.description()),
         };
-        match (parameter.kind(), &p.access) {
+        let variable = match (parameter.kind(), &p.access) {
             (Kind::Real { unit, display_unit, rule }, &Access::Real { get, set }) => {
                 let (min, max) = rule.bounds();
                 // the rule looked up once, here: pose inputs are set at every step
@@ -90,7 +91,14 @@ where
             (Kind::Integer { min, max }, &Access::Integer { get, .. }) => {
                 declared.integer(move |m| get(part(m)), move |m, v| Ok(p.set_integer(part_mut(m), v)?)).range(min, max)
             }
+            (Kind::Text { .. }, &Access::Text { get, .. }) => {
+                declared.text(move |m| get(part(m)), move |m, text| Ok(p.set_text(part_mut(m), text)?))
+            }
             _ => panic!("parameter '{}': its kind and its access disagree", parameter.name()),
+        };
+        match (causality, parameter.tunable()) {
+            (Causality::Parameter, true) => variable.tunable(),
+            _ => variable,
         }
     })
 }
