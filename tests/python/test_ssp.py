@@ -104,7 +104,8 @@ def test_ecos(s, tmp_path):
     with open(tmp_path / "PoseRegulation.csv") as f:
         rows = list(csv.reader(f))
     header = [h.strip() for h in rows[0]]
-    last = dict(zip(header, (float(v) for v in rows[-1])))
+    # the numbers: Ecos logs the String parameters too ([STR] columns)
+    last = {h: float(v) for h, v in zip(header, rows[-1]) if not h.endswith("[STR]")}
     ends(last["time"], s)
     assert last["regulator::family[INT]"] != 0, "the regulator planned"
     compare("Ecos", s, (last["plant::x[REAL]"], last["plant::y[REAL]"], last["plant::theta[REAL]"]))

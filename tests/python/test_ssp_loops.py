@@ -110,7 +110,8 @@ def test_ecos_with_the_sensor(name, tmp_path):
     assert out.returncode == 0, out.stdout + out.stderr
     with open(tmp_path / "PoseRegulationSensor.csv") as f:  # Ecos ignores FMU errors: its CSV is the evidence
         rows = list(csv.reader(f))
-    last = dict(zip((h.strip() for h in rows[0]), (float(v) for v in rows[-1])))
+    # the numbers: Ecos logs the String parameters too ([STR] columns)
+    last = {h.strip(): float(v) for h, v in zip(rows[0], rows[-1]) if not h.strip().endswith("[STR]")}
     assert last["regulator::family[INT]"] != 0, "the regulator planned"
     position, heading = apart([last[f"plant::{v}[REAL]"] for v in ("x", "y", "theta")], master_sensed(name))
     print(f"Ecos {name}: vs ours |dp| {position:.1e} m, dtheta {heading:+.4f} deg")
