@@ -81,6 +81,9 @@ REALS = [0.0, -0.0, 1.0, -1.0, 0.5, 3.0, 1e-308, -1e-308, 5e-324, 1e6, -1e6, 1e1
          math.inf, -math.inf, math.nan, 0.1, 0.01, 1e-4, 2.0, 30.0, math.pi, -math.pi, 1e3]
 STEPS = [0.01, 0.01, 0.01, 0.001, 0.5, 1.0, 1e5, 1e300, 0.0, -0.01, math.inf, math.nan, 1e-300]
 INTEGERS = [-2, -1, 0, 1, 2, 3, 4, 5, 2 ** 31 - 1, -2 ** 31]
+# texts for the String parameters (waypoints, obstacles) and anything else: good, bad, null, not UTF-8
+TEXTS = [None, b"", b"1,2,90,10", b" 1,2,90,10; 3,0,0,20;", b"1,2,x,5", b"1,1,0.2", b"1,1,0", b"nan,1,1,1",
+         b"\xff\xfe", b"1,2,3,4; " * 50]
 
 
 class Violation(Exception):
@@ -217,7 +220,9 @@ class Fmu:
             status = f[name](c, self.vrs(n), n, (ctypes.c_double * max(n, 1))(*[rng.choice(REALS) for _ in range(max(n, 1))]))
         elif name == "fmi2SetInteger":
             status = f[name](c, self.vrs(n), n, (ctypes.c_int * max(n, 1))(*[rng.choice(INTEGERS) for _ in range(max(n, 1))]))
-        elif name in ("fmi2SetBoolean", "fmi2SetString"):
+        elif name == "fmi2SetString":
+            status = f[name](c, self.vrs(n), n, (ctypes.c_char_p * max(n, 1))(*[rng.choice(TEXTS) for _ in range(max(n, 1))]))
+        elif name == "fmi2SetBoolean":
             status = f[name](c, self.vrs(n), n, (ctypes.c_void_p * max(n, 1))())
         elif name == "fmi2GetFMUstate":
             slot = ctypes.c_void_p(rng.choice([None, None, *self.states[-1:], 0x2000]))

@@ -176,13 +176,18 @@ unsafe fn get_real(c: fmi2Component, vr: u32) -> (fmi2Status, f64) {
     (api::get_real::<Toy>(c, &vr, 1, &mut v), v)
 }
 
-unsafe fn initialized(cb: &fmi2CallbackFunctions, logging_on: bool) -> fmi2Component {
-    let c = instance(cb, logging_on);
+/// Gain 2, input 3, initialized at t = 0 for a run to 1.
+unsafe fn initialize(c: fmi2Component) {
     assert_eq!(api::setup_experiment::<Toy>(c, 0, 0.0, 0.0, 1, 1.0), fmi2OK);
     assert_eq!(set_real(c, 0, 2.0), fmi2OK);
     assert_eq!(api::enter_initialization_mode::<Toy>(c), fmi2OK);
     assert_eq!(set_real(c, 2, 3.0), fmi2OK);
     assert_eq!(api::exit_initialization_mode::<Toy>(c), fmi2OK);
+}
+
+unsafe fn initialized(cb: &fmi2CallbackFunctions, logging_on: bool) -> fmi2Component {
+    let c = instance(cb, logging_on);
+    initialize(c);
     c
 }
 
@@ -686,10 +691,7 @@ fn tunable_parameters_change_between_steps_and_the_model_hears_once() {
     unsafe {
         let c = instance(&cb, true);
         assert_eq!(set_real(c, OFFSET, 0.5), fmi2OK, "before initialization ends: not a tuning");
-        assert_eq!(set_real(c, 0, 2.0), fmi2OK);
-        api::enter_initialization_mode::<Toy>(c);
-        assert_eq!(set_real(c, 2, 3.0), fmi2OK);
-        api::exit_initialization_mode::<Toy>(c);
+        initialize(c);
         assert_eq!(api::do_step::<Toy>(c, 0.0, 0.1, 1), fmi2OK);
         assert_eq!(get_integer(c, TUNINGS), 0);
         assert_eq!(set_real(c, OFFSET, 1.0), fmi2OK);
