@@ -240,3 +240,22 @@ pub enum Value {
         value: String,
     },
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_text_parameter_is_an_ssv_string() {
+        let set = ParameterSet::new(
+            "s".into(),
+            vec![
+                Parameter { name: "waypoints".into(), value: Value::String { value: "1,2,90,10; 2,0,0,20".into() } },
+                Parameter { name: "tau".into(), value: Value::Real { value: 30.0 } },
+            ],
+        );
+        let xml = set.to_xml().unwrap();
+        assert!(xml.contains(r#"<ssv:Parameter name="waypoints">"#), "{xml}");
+        assert!(xml.contains(r#"<ssv:String value="1,2,90,10; 2,0,0,20"/>"#), "{xml}");
+    }
+}
