@@ -38,6 +38,22 @@ class Push:
 
 
 @dataclass
+class GoalChange:
+    """A new goal and tau (from the start time) set at `t` through PoseRegulator's tunable
+    parameters, at the first communication point at or after it (the native loop's
+    `goal_change`)."""
+    t: float
+    x_goal: float
+    y_goal: float
+    theta_goal: float
+    tau: float
+
+    def due(self, t, h):
+        # the same half-step margin as the core's sim::run
+        return t >= self.t - h / 2
+
+
+@dataclass
 class Run:
     """A closed-loop scenario: parameters by FMU variable name; a String parameter's value is its text
     (`regulator={"waypoints": "1,2,90,10; 2,0,0,20", "obstacles": "1,1,0.2"}`)."""
@@ -47,6 +63,7 @@ class Run:
     start: float = 0.0
     stop: float = 32.0
     pushes: list = field(default_factory=list)
+    goal_changes: list = field(default_factory=list)  # GoalChange, in time order
     sensor: dict = None  # PoseSensor parameters; None: no sensor, the regulator reads the plant
 
 
@@ -124,8 +141,12 @@ class Loop:
         arrival = run.start + self.goal["tau"] + h / 2
         steps = round((run.stop - run.start) / h)
         squares, samples, max_error = 0.0, 0, 0.0
+        changes = list(run.goal_changes)
         for k in range(steps + 1):
             t = run.start + k * h
+            while changes and changes[0].due(t, h):
+                c = changes.pop(0)
+                self.regulator.set(x_goal=c.x_goal, y_goal=c.y_goal, theta_goal=c.theta_goal, tau=c.tau)
             get_pose()
             if sensor is not None:
                 sense()
@@ -156,10 +177,12 @@ class Loop:
         self.mse, self.max_error = squares / samples, max_error
 
     def finish(self):
-        """Advances to the stop time and reads the plan's discrete outputs."""
+        """Advances to the stop time and reads the plan's discrete outputs and the goal as it
+        ends (after any goal change)."""
         while self.advance():
             pass
         self.discrete = dict(zip(DISCRETE, self.regulator.get(*DISCRETE)))
+        self.goal = dict(zip(GOAL, self.regulator.get(*GOAL)))
         return self
 
     def free(self):

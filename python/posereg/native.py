@@ -17,6 +17,7 @@ def arguments(run: Run):
         args += [f"{component}.{k}={v}" for k, v in values.items()]
     args += [f"step_size={run.step}", f"start_time={run.start}", f"stop_time={run.stop}"]
     args += [f"push={p.start}:{p.duration}:{p.vx}:{p.vy}" for p in run.pushes]
+    args += [f"goal_change={c.t}:{c.x_goal}:{c.y_goal}:{c.theta_goal}:{c.tau}" for c in run.goal_changes]
     return args
 
 

@@ -308,10 +308,10 @@ parameters! {
 }
 
 /// The parameters that may also change between steps (FMI variability tunable): a model
-/// that has one hears of its changes (`fmi2_export::Model::tuned`) and must react. None
-/// yet: the goal's (x_goal, y_goal, theta_goal, tau) join once PoseRegulator replans on a
-/// change (`Regulator::retarget`).
-pub const TUNABLE: &[Parameter] = &[];
+/// that has one hears of its changes (`fmi2_export::Model::tuned`) and reacts. The goal
+/// and its arrival: PoseRegulator plans to them from the pose at the change
+/// (`Regulator::retarget`).
+pub const TUNABLE: &[Parameter] = &[Parameter::XGoal, Parameter::YGoal, Parameter::ThetaGoal, Parameter::Tau];
 
 impl Parameter {
     /// Whether it may change between steps (`TUNABLE`).

@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from posereg.master import PAPER_START, Push, Run, closed_loop, summary
+from posereg.master import PAPER_START, GoalChange, Push, Run, closed_loop, summary
 from posereg.native import check
 
 DEG = math.pi / 180
@@ -79,3 +79,36 @@ def test_default_scenario_puts_the_axle_on_the_goal():
     report("defaults (heading-exact planner)", s)
     assert s["axle"] < 0.005 and abs(s["heading_deg"]) < 0.5
     check(run, s["final_pose"])
+
+
+def at(loop, t):
+    """The row of the communication point nearest to t."""
+    return min(loop.rows, key=lambda r: abs(r[0] - t))
+
+
+def pose_errors(row, x, y, theta):
+    return math.hypot(row[1] - x, row[2] - y), abs(math.remainder(row[3] - theta, 2 * math.pi)) / DEG
+
+
+@pytest.mark.parametrize("controller", [1, 2])
+def test_a_goal_changed_at_10_s_is_reached_at_tau(controller):
+    # x_goal, y_goal, theta_goal and tau are tunable: set between steps, planned to at once
+    run = Run(regulator={"controller": controller}, plant=PAPER_START,
+              goal_changes=[GoalChange(10.0, 0.5, -0.5, 90 * DEG, 30.0)])
+    loop = closed_loop(run)
+    position, heading = pose_errors(at(loop, 30.0), 0.5, -0.5, 90 * DEG)
+    print(f"controller {controller}: the changed goal at tau within {position:.2e} m, {heading:.3f} deg")
+    assert position < 0.005 and heading < 0.5
+    assert summary(loop)["axle"] < 0.005, "the summary measures to the changed goal"
+    check(run, loop.pose)
+
+
+@pytest.mark.parametrize("controller", [1, 2])
+def test_waypoints_set_as_text_are_reached_at_their_times(controller):
+    run = Run(regulator={"controller": controller, "waypoints": "0.7,-0.5,-90,10; 2.5,0.5,0,20"}, plant=PAPER_START)
+    loop = closed_loop(run)
+    for t, x, y, theta in [(10.0, 0.7, -0.5, -90 * DEG), (20.0, 2.5, 0.5, 0.0), (30.0, 0.0, 0.0, 0.0)]:
+        position, heading = pose_errors(at(loop, t), x, y, theta)
+        print(f"controller {controller}, t = {t}: within {position:.2e} m, {heading:.3f} deg")
+        assert position < 0.01 and heading < 1
+    check(run, loop.pose)

@@ -342,3 +342,14 @@ def test_fmu_state_round_trips_texts():
     assert reg.get("obstacles", "waypoints") == ["5,5,0.5", ""]
     reg.fmu.freeFMUstate(state)
     reg.fmu.freeInstance()
+
+
+def test_a_goal_change_no_plan_fits_is_an_error_naming_it(capsys):
+    reg = initialized()
+    steps(reg, 0.0, 100)
+    reg.set(tau=1.005)  # an arrival 5 ms after the change
+    fails(lambda: reg.get("v"), capsys, "the goal change at t = 1 s:")
+    reg.fmu.freeInstance()
+    reg = initialized()
+    fails(lambda: reg.set(waypoints="1,2,90,10"), capsys, "parameter 'waypoints' is fixed")
+    reg.fmu.freeInstance()

@@ -11,8 +11,11 @@
 //! identified turning point moves (`identify`; all off by default; `Regulator::replan_due`,
 //! adopted by the step), and each step advances the tracker's integral state and the
 //! estimate (METHOD.md sections 4 to 9, docs/real_vehicles.md; the baselines of section 13,
-//! `controller` 3 and 4, have none, and 4 plans nothing). Its parameters and inputs are the
-//! core's descriptors (`posereg::parameters`).
+//! `controller` 3 and 4, have none, and 4 plans nothing). The goal and tau are tunable: a
+//! change between steps plans from the estimate at the next communication point to arrive
+//! at t0 + tau (`Regulator::retarget`), or is the error naming why no plan fits. Waypoints
+//! and obstacles are String parameters (`posereg::parameters::course`). Its parameters and
+//! inputs are the core's descriptors (`posereg::parameters`).
 
 use fmi2_export::{export_fmi2, Experiment, Failure, Log, Model, Outcome, Phase, Variable};
 use posereg::numerics::geometry::wrap;
@@ -92,6 +95,11 @@ pub struct PoseRegulator {
     /// Steps taken (counted up to 2): the plan follows the pose inputs until the first
     /// step, and once more at the second communication point after a jump (`Late`).
     steps: u8,
+    /// The goal or tau was tuned: the calculation that follows plans to it from the
+    /// estimate at its communication point (`Regulator::retarget`). Set and cleared
+    /// within one calculation of the layer, so never part of an FMU state.
+    #[serde(skip)]
+    goal_tuned: bool,
     out: Outputs,
 }
 
@@ -107,6 +115,7 @@ impl Default for PoseRegulator {
             estimator: Estimator::new(EstimatorSpec::default(), 0.0, PAPER_START),
             pending: None,
             steps: 0,
+            goal_tuned: false,
             out: Outputs::default(),
         }
     }
@@ -177,6 +186,29 @@ impl PoseRegulator {
         regulator.adopt(&attempt);
         let next = Planned { chosen: Chosen::of(&regulator), regulator, from: planned.from };
         Some(Box::new((attempt, next)))
+    }
+
+    /// Plans to the tuned goal and arrival (t0 + tau) from `estimate` at `time`, and logs
+    /// it; a change no plan fits is the error, naming it (the plan stays as it was).
+    fn retarget(&mut self, time: f64, estimate: Pose, log: &mut Log) -> Result<(), Problem> {
+        let Some(planned) = self.planned.as_mut() else { return Ok(()) }; // the first plan takes the goal
+        let plan = planned.regulator.retarget(&self.config, time, &estimate).map_err(posereg::Error::from)?;
+        planned.chosen = Chosen::of(&planned.regulator);
+        let (goal, arrival) = (self.config.goal, self.start_time + self.config.tau);
+        let (x, y, theta) = (goal.x, goal.y, goal.theta);
+        match plan {
+            Some(plan) => log.event(format_args!(
+                "planned for the goal change at t = {time} s to ({x}, {y}, {theta} rad), arrival at {arrival} s: {} \
+                 path, phi = {:.1} deg, {:.3} m",
+                plan.chosen.spec.family.label(),
+                plan.chosen.start_angle().to_degrees(),
+                plan.chosen.length
+            )),
+            None => log.event(format_args!(
+                "the goal changed at t = {time} s to ({x}, {y}, {theta} rad): the stabiliser steers to it"
+            )),
+        }
+        Ok(())
     }
 
     /// Logs a replan the step adopts; one that found no path kept the plan (an event,
@@ -389,6 +421,10 @@ impl Model for PoseRegulator {
                 }
                 self.estimator.observe(time, self.pose);
                 let estimate = self.estimator.estimate();
+                // a plan made at this point (`why`) already has the tuned goal
+                if std::mem::take(&mut self.goal_tuned) && why.is_none() {
+                    self.retarget(time, estimate, log)?;
+                }
                 self.pending = why.is_none().then(|| self.replan_due(time, estimate)).flatten();
                 match self.pending.as_deref().map(|(_, next)| next).or(self.planned.as_ref()) {
                     Some(planned) => {
@@ -412,6 +448,14 @@ impl Model for PoseRegulator {
                 (t.z - t.z_d).norm()
             ));
         }
+        Ok(())
+    }
+
+    /// The goal (x_goal, y_goal, theta_goal) or tau changed between steps: the
+    /// calculation that follows plans to it (`retarget`), as the native loop's goal change.
+    fn tuned(&mut self, time: f64, changed: &[&'static str], log: &mut Log) -> Outcome<Problem> {
+        log.event(format_args!("{} set at t = {time} s: planning to the new goal", changed.join(", ")));
+        self.goal_tuned = true;
         Ok(())
     }
 
