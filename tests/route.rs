@@ -158,8 +158,9 @@ fn bad_waypoints_are_refused_naming_them() {
     assert_eq!(e, "waypoint 1 (t = 0 s): its time must be after the start time 0 s");
     let e = refused(vec![waypoint(2.0, -0.5, -60.0, 10.0), waypoint(0.8, 1.0, 90.0, 30.0)]);
     assert_eq!(e, "waypoint 2 (t = 30 s): its time must be before the arrival t0 + tau = 30 s; raise tau");
+    // the waypoints parameter's rules come first (parameters::course), naming the entry
     let e = refused(vec![waypoint(f64::NAN, -0.5, -60.0, 10.0)]);
-    assert_eq!(e, "waypoint 1 (t = 10 s): its pose and time must be finite numbers");
+    assert_eq!(e, "waypoints entry 1 ('NaN,-0.5,-60,10'): x = NaN: it must be a number in [-1e6, 1e6] m");
     // the second waypoint on the first: its leg has nothing to plan
     let e = refused(vec![waypoint(2.0, -0.5, -60.0, 10.0), waypoint(2.0, -0.5, -60.0, 20.0)]);
     assert!(e.starts_with("leg 2, from waypoint 1 to waypoint 2: the start is already on the goal"), "{e}");
