@@ -4,11 +4,11 @@
 //! changed mid-run is reached at its arrival.
 
 use posereg::numerics::geometry::wrap;
-use posereg::planning::course::Waypoint;
+use posereg::planning::course::{Obstacle, Waypoint};
 use posereg::planning::reference::Shape;
 use posereg::planning::route::plan_route;
 use posereg::runtime::sim::{GoalChange, Outcome};
-use posereg::{simulate, start, Config, ControllerKind, Gains, PlannerKind, Pose, Replanning, Scenario};
+use posereg::{simulate, start, Config, ControllerKind, Gains, PlannerKind, Pose, Replanning, Scenario, Vec2};
 use proptest::prelude::*;
 
 /// Both planners: the paper's leaves each leg's final heading to the zero dynamics
@@ -242,6 +242,13 @@ fn a_refused_goal_change_leaves_the_regulator_as_it_was() {
     let late = Config { tau: 21.0, ..s.config.clone() };
     let e = regulator.retarget(&late, 5.0, &s.start).unwrap_err().to_string();
     assert!(e.starts_with("the goal change at t = 5 s: the arrival t0 + tau = 21 s leaves 1.000 s after 20 s"), "{e}");
+    assert_eq!(regulator, before);
+    // a goal over an obstacle is refused, naming it
+    let mut over = Config { goal: Pose::new(0.5, -0.5, 0.0), ..s.config.clone() };
+    over.course.obstacles = vec![Obstacle { centre: Vec2::new(0.6, -0.5), radius: 0.3 }];
+    over.course.robot_radius = 0.26;
+    let e = regulator.retarget(&over, 5.0, &s.start).unwrap_err().to_string();
+    assert!(e.starts_with("the goal change at t = 5 s: obstacle 1 (0.6, -0.5, 0.3) is over the goal"), "{e}");
     assert_eq!(regulator, before);
     // the stabiliser steers to the new goal without a plan
     let mut s = Scenario::default();

@@ -81,18 +81,20 @@ def sensor_instance(name="", fmu_dir=paths.FMU_DIR, keep_messages=False):
 
 class Loop:
     """`run` on an instantiated regulator and plant (fresh or reset). With `record`,
-    `rows` holds a ROW at every communication point; `pose` and `out` hold the last, and
+    `rows` holds a ROW at every communication point, followed by the regulator's `observed`
+    outputs (e.g. `("clearance",)`), read after the ROW's; `pose` and `out` hold the last, and
     once at the stop time, `mse` (of the tracking error over [start, start + tau]) and
     `max_error`. `pose` is the plant's (true) pose, also with a sensor."""
 
     def __init__(self, run: Run, regulator: Slave, plant: Slave, inputs_in_initialization=True, record=True,
-                 sensor: Slave = None):
+                 sensor: Slave = None, observed=()):
         """`inputs_in_initialization=False`: a master that sets the regulator's pose inputs
         only before each step, never during initialization mode. `sensor`: the PoseSensor
         instance that `run.sensor` needs."""
         if (sensor is None) != (run.sensor is None):
             raise ValueError("a sensor instance goes with run.sensor's parameters, and only with them")
         self.run, self.regulator, self.plant, self.sensor = run, regulator, plant, sensor
+        self.observed = observed
         self.slaves = (regulator, plant) if sensor is None else (regulator, plant, sensor)
         regulator.set(**run.regulator)
         plant.set(**run.plant)
@@ -136,6 +138,8 @@ class Loop:
         read = pose if sensor is None else measured
         set_pose = partial(rf.fmi2SetReal, rf.component, self.regulator.refs(*POSE), len(read), read)
         get_out = partial(rf.fmi2GetReal, rf.component, self.regulator.refs(*OUTPUTS), len(out), out)
+        seen = (c_double * len(self.observed))()
+        get_seen = partial(rf.fmi2GetReal, rf.component, self.regulator.refs(*self.observed), len(seen), seen)
         set_command = partial(pf.fmi2SetReal, pf.component, self.plant.refs(*commands), len(command), command)
         step_regulator, step_plant = partial(rf.fmi2DoStep, rf.component), partial(pf.fmi2DoStep, pf.component)
         arrival = run.start + self.goal["tau"] + h / 2
@@ -161,7 +165,9 @@ class Loop:
             if error > max_error:
                 max_error = error
             if rows is not None:
-                rows.append((t, *pose, *out))
+                if self.observed:
+                    get_seen()
+                rows.append((t, *pose, *out, *seen))
             if k == steps:
                 break
             command[0], command[1] = out[0], out[1]
@@ -190,10 +196,13 @@ class Loop:
             s.free()
 
 
-def closed_loop(run: Run, name="", inputs_in_initialization=True, record=True, fmu_dir=paths.FMU_DIR, plant=None):
-    """`run` on fresh instances (`plant` as in `instances`, a sensor when `run.sensor`), freed at the end."""
+def closed_loop(run: Run, name="", inputs_in_initialization=True, record=True, fmu_dir=paths.FMU_DIR, plant=None,
+                observed=()):
+    """`run` on fresh instances (`plant` as in `instances`, a sensor when `run.sensor`), freed at the end;
+    `observed` as in `Loop`."""
     sensor = None if run.sensor is None else sensor_instance(name, fmu_dir)
-    loop = Loop(run, *instances(name, fmu_dir, plant), inputs_in_initialization, record, sensor=sensor).finish()
+    loop = Loop(run, *instances(name, fmu_dir, plant), inputs_in_initialization, record, sensor=sensor,
+                observed=observed).finish()
     loop.free()
     return loop
 

@@ -11,7 +11,7 @@ use crate::numerics::geometry::{frame, wrap, Direction, Pose, Vec2};
 use crate::planning::candidate::Assessed;
 use crate::planning::course::Course;
 use crate::planning::error::Error;
-use crate::planning::obstacles::Surroundings;
+use crate::planning::obstacles::{nearest, Surroundings};
 use crate::planning::options::{DirectionMode, Follower, Options, PlannerKind, Request, Target};
 use crate::planning::planner::{plan_along, plan_continuing, replan_clear_of, Plan};
 use crate::planning::reference::{Reference, Shape};
@@ -457,9 +457,17 @@ impl Regulator {
     /// (the robot stops at each) and only the last leg, not begun yet, is planned again,
     /// from the last waypoint at rest. An arrival less than FINAL_WINDOW tau after the
     /// new path's start is refused, as any planning failure, with `Error::GoalChange`
-    /// naming the change; the regulator is then unchanged.
+    /// naming the change; the regulator is then unchanged. So is a goal over one of
+    /// `config.course`'s obstacles (`Error::OverGoal`); the new path itself is planned
+    /// without them (the planner has no continuing search among obstacles yet).
     pub fn retarget(&mut self, config: &Config, t: f64, pose: &Pose) -> Result<Option<Plan>, Error> {
         let changed = |error| Error::GoalChange { t, error: Box::new(error) };
+        let course = &config.course;
+        if let Some((index, _)) =
+            nearest(config.goal.position(), &course.obstacles, course.robot_radius).filter(|(_, gap)| *gap <= 0.0)
+        {
+            return Err(changed(Error::OverGoal { index, obstacle: course.obstacles[index] }));
+        }
         let Guide::Route(legs) = &mut self.guide else {
             self.guide = Guide::Goal(config.goal);
             return Ok(None);

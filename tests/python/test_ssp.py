@@ -4,7 +4,8 @@ no inputs during initialization and feeds its connectors' zeros at the first ste
 (it passes inputs during initialization) and the toolbox's container FMU (either
 order: the first FMU listed is initialized without its loop inputs). Each parameter
 set ends where our master ends it, within the tolerances below, and the default set
-(heading-exact planner) within 0.5 deg and 5 mm of the goal."""
+(heading-exact planner) within 0.5 deg and 5 mm of the goal. The set `course` has
+String parameters (waypoints, obstacles), which simulate_ssp cannot set (it raises)."""
 
 import csv
 import importlib.util
@@ -32,6 +33,9 @@ VENV_LIB = os.path.join(sys.prefix, "lib")
 # other masters (Jacobi, one step of delay) than ours: how far their final pose may be
 # from our Gauss-Seidel master's
 POSITION, HEADING_DEG = 1e-4, 0.05
+# the set `course` (two waypoints, an obstacle): each stop at a waypoint moves a Jacobi
+# master's run further from ours (Ecos ends 3.9e-4 m off; test_future_work.py)
+COURSE_POSITION, COURSE_HEADING_DEG = 1e-3, 0.5
 
 _reference = {}
 
@@ -41,8 +45,13 @@ def parameters(name):
     groups = {"regulator": {}, "plant": {}}
     for p in read_ssv(str(SSP), f"resources/{name}.ssv").parameters:
         component, variable = p.name.split(".", 1)
-        groups[component][variable] = int(p.value) if p.type == "Integer" else float(p.value)
+        groups[component][variable] = {"Integer": int, "String": str}.get(p.type, float)(p.value)
     return groups["regulator"], groups["plant"]
+
+
+def texts(s):
+    """Whether set `s` has String parameters (waypoints, obstacles)."""
+    return any(isinstance(v, str) for v in parameters(s["name"])[0].values())
 
 
 def reference(s):
@@ -69,7 +78,8 @@ def compare(label, s, pose):
     heading = math.degrees(math.remainder(theta - regulator["theta_goal"], 2 * math.pi))
     print(f"{label} {s['name']}: final heading error {heading:+.3f} deg; vs ours |dp| {math.hypot(dx, dy):.1e} m, "
           f"dtheta {dtheta:+.4f} deg")
-    assert math.hypot(dx, dy) < POSITION and abs(dtheta) < HEADING_DEG
+    position, heading_deg = (COURSE_POSITION, COURSE_HEADING_DEG) if texts(s) else (POSITION, HEADING_DEG)
+    assert math.hypot(dx, dy) < position and abs(dtheta) < heading_deg
     if s["name"] == "default":
         assert abs(heading) < 0.5 and math.hypot(x - regulator["x_goal"], y - regulator["y_goal"]) < 0.005
 
@@ -85,6 +95,11 @@ def test_the_ssp_and_its_parameter_sets_are_valid():
 
 @pytest.mark.parametrize("s", SETS, ids=lambda s: s["name"])
 def test_fmpy_simulate_ssp(s):
+    if texts(s):  # fmpy 0.3.32 sets Reals, Integers and Booleans only (docs/future_work.md)
+        with pytest.raises(Exception, match="Unsupported type: String"):
+            simulate_ssp(str(SSP), stop_time=s["stop_time"], step_size=s["step_size"],
+                         parameter_set=read_ssv(str(SSP), f"resources/{s['name']}.ssv"))
+        return
     r = simulate_ssp(str(SSP), stop_time=s["stop_time"], step_size=s["step_size"],
                      parameter_set=read_ssv(str(SSP), f"resources/{s['name']}.ssv"))
     # its rows hold the values after each step, labelled with the step's start
@@ -104,7 +119,8 @@ def test_ecos(s, tmp_path):
     with open(tmp_path / "PoseRegulation.csv") as f:
         rows = list(csv.reader(f))
     header = [h.strip() for h in rows[0]]
-    # the numbers: Ecos logs the String parameters too ([STR] columns)
+    # the numbers: Ecos logs the String parameters too ([STR] columns, the last ones: a
+    # text's commas, unquoted, split it past the header's end)
     last = {h: float(v) for h, v in zip(header, rows[-1]) if not h.endswith("[STR]")}
     ends(last["time"], s)
     assert last["regulator::family[INT]"] != 0, "the regulator planned"

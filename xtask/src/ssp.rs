@@ -5,7 +5,7 @@
 //! component: fmpy's `simulate_ssp(parameter_set=...)`). The sets' step sizes and stop
 //! times, which SSP 1.0 has no place for, are in `<ssp>.json` beside each. Written:
 //! - target/fmu/PoseRegulation.ssp: regulator and Unicycle, one set per scenario of the
-//!   paper plus the default run;
+//!   paper plus the default run, and that through waypoints beside an obstacle;
 //! - target/fmu/PoseRegulationSensor.ssp: PoseSensor between Unicycle and regulator, the
 //!   default run with the ideal sensor, motion capture and GPS + compass;
 //! - target/fmu/vehicles/PoseRegulation<vehicle>.ssp: the regulator and a vehicle FMU
@@ -21,7 +21,8 @@ use model_description::ssp::{
     ParameterBindings, ParameterSet, RealConnector, System, SystemStructureDescription, Unit, Value,
 };
 use posereg::parameters::table::{self, Param, PLANT, REGULATOR, SENSOR, START_POSE};
-use posereg::{Gains, Pose, Scenario, Sensor};
+use posereg::planning::course::{Course, Obstacle, Waypoint};
+use posereg::{Gains, Pose, Scenario, Sensor, Vec2};
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -105,7 +106,7 @@ fn set(name: &str, s: &Scenario, components: Vec<Vec<Parameter>>) -> Set {
 }
 
 /// PoseRegulation.ssp's sets: the paper's scenarios with PIC (the real robot without its
-/// push, an input no SSP 1.0 file can drive) and the default run.
+/// push, an input no SSP 1.0 file can drive), the default run and `course`.
 fn paper_sets() -> Vec<Set> {
     let mut scenarios = Vec::new();
     for goal in paper::FOUR_GOALS_DEG {
@@ -118,7 +119,21 @@ fn paper_sets() -> Vec<Set> {
     robot.pushes.clear();
     scenarios.push(("real_robot_without_push".into(), robot));
     scenarios.push(("default".into(), Scenario::default()));
+    scenarios.push(("course".into(), course()));
     scenarios.iter().map(|(name, s)| set(name, s, unicycle_loop(s))).collect()
+}
+
+/// The default run through two waypoints and beside an obstacle (docs/future_work.md): its
+/// texts are `<ssv:String>` parameters, which Ecos sets and fmpy's simulate_ssp cannot.
+fn course() -> Scenario {
+    let mut s = Scenario::default();
+    let waypoint = |x, y, theta_deg: f64, t| Waypoint { pose: Pose::new(x, y, theta_deg.to_radians()), t };
+    s.config.course = Course {
+        waypoints: vec![waypoint(0.7, -0.5, -90.0, 10.0), waypoint(2.5, 0.5, 0.0, 20.0)],
+        obstacles: vec![Obstacle { centre: Vec2::new(1.5, 0.3), radius: 0.3 }],
+        robot_radius: 0.26,
+    };
+    s
 }
 
 /// PoseRegulationSensor.ssp's sets: the default run with the ideal sensor (PoseSensor's

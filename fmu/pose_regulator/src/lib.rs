@@ -15,13 +15,15 @@
 //! `controller` 3 and 4, have none, and 4 plans nothing). The goal and tau are tunable: a
 //! change between steps plans from the estimate at the next communication point to arrive
 //! at t0 + tau (`Regulator::retarget`), or is the error naming why no plan fits. Waypoints
-//! and obstacles are String parameters (`posereg::parameters::course`). Its parameters and
+//! and obstacles are String parameters (`posereg::parameters::course`); the output
+//! `clearance` is the robot's circle's distance to the nearest obstacle at the estimate. Its parameters and
 //! inputs are the core's descriptors (`posereg::parameters`).
 
 use fmi2_export::{export_fmi2, Experiment, Failure, Log, Model, Outcome, Phase, Variable};
 use posereg::numerics::geometry::wrap;
 use posereg::parameters::codes::describe;
 use posereg::parameters::table::{MEASURED_POSE, REGULATOR};
+use posereg::planning::obstacles::nearest;
 use posereg::runtime::regulator::{Attempt, Tracking, MAX_CORRECTION};
 use posereg::{
     Assessed, Command, Config, Direction, Enumeration, Estimator, EstimatorSpec, Family, Pose, Regulator, PAPER_START,
@@ -266,6 +268,13 @@ impl PoseRegulator {
         }
     }
 
+    /// The `clearance` output: of the robot's circle at the estimate, NO_OBSTACLE without
+    /// obstacles (computed when read: with none, nothing is computed at all).
+    fn clearance(&self) -> f64 {
+        let course = &self.config.course;
+        nearest(self.out.estimate.position(), &course.obstacles, course.robot_radius).map_or(NO_OBSTACLE, |(_, c)| c)
+    }
+
     /// A position output: from the tracking, or the robot's position before a plan.
     fn position(&self, pick: fn(&Tracking) -> f64, unplanned: fn(&Pose) -> f64) -> f64 {
         self.out.tracking.as_ref().map_or_else(|| unplanned(&self.pose), pick)
@@ -273,6 +282,11 @@ impl PoseRegulator {
 }
 
 type V = Variable<PoseRegulator>;
+
+/// The `clearance` output with no obstacle (m): FMI outputs are finite, and the admitted
+/// positions and radii (within 1e6 m) keep every real clearance under 3e6 m, so this
+/// value says "none" unmistakably.
+const NO_OBSTACLE: f64 = 1e9;
 
 impl Model for PoseRegulator {
     type Error = Problem;
@@ -374,6 +388,15 @@ impl Model for PoseRegulator {
                  when identify is 0)",
             )
             .real_output("1", |m: &Self| m.out.identified.1),
+            V::output(
+                "clearance",
+                format!(
+                    "Distance from the robot's circle (robot_radius about the axle centre) at the estimated pose to \
+                     the nearest obstacle, negative where they overlap; {NO_OBSTACLE:e} m with no obstacle"
+                ),
+            )
+            .real_output("m", |m: &Self| m.clearance())
+            .feedthrough(),
         ]);
         table
     }
