@@ -5,8 +5,9 @@ Gauss-Seidel master, PIC and STC (the heading-exact planner, the axle centre on 
 (the axle at mid-run, t = 15 s) with the Pioneer 3-DX's half width as robot_radius; the
 output `clearance` is checked against the rows. Each course run is also the native
 loop's (`posereg simulate`) to the bit, and the same for a master that sets no inputs
-during initialization. Which other masters can set String parameters is tested last
-(fmpy's simulate_ssp cannot; Ecos and libcosim can). `pytest -s` prints the numbers."""
+during initialization. Which other masters can set String parameters is tested last, on
+PoseRegulation.ssp's set `course`: fmpy's simulate_ssp cannot; Ecos and libcosim can, and
+their runs are a Jacobi coupling's (`jacobi`). `pytest -s` prints the numbers."""
 
 import csv
 import json
@@ -112,6 +113,22 @@ def test_obstacles_on_the_plan_are_kept_clear_of_and_the_goal_reached(name, coun
 
 
 @pytest.mark.parametrize("name", CONTROLLERS)
+def test_a_large_obstacle_between_start_and_goal_takes_a_via_pose(name):
+    """Beyond the targets: no direct candidate is free, the robot stops on a via-pose
+    (two legs; tests/obstacles.rs has the plan), the last leg's start from rest costs
+    heading: within 1 deg there."""
+    obstacles = [(1.5, 1.0, 1.2)]
+    run = course(CONTROLLERS[name], obstacles)
+    loop = observed(run)
+    least = least_clearance(loop, obstacles)
+    position, heading = pose_errors(at(loop, TAU), 0.0, 0.0, 0.0)
+    print(f"{name}, via-pose around {text(obstacles)}: least clearance {least:.4f} m; at tau {position:.2e} m, "
+          f"{heading:.4f} deg")
+    assert least > 0 and position < 0.005 and heading < 1
+    bitwise(run, loop)
+
+
+@pytest.mark.parametrize("name", CONTROLLERS)
 def test_waypoints_are_reached_at_their_times_and_the_goal_after_them(name):
     loop = observed(course(CONTROLLERS[name], waypoints=WAYPOINTS))
     for t, x, y, theta in [*WAYPOINT_POSES, (TAU, 0.0, 0.0, 0.0)]:
@@ -134,30 +151,33 @@ def test_a_goal_changed_at_10_s_among_obstacles_is_reached_at_tau(name):
     bitwise(run, loop)
 
 
-def failing(run, inputs_in_initialization=True):
-    """The messages above fmi2Warning from a run that must fail (both instances': fmpy's
-    logger proxy is one, the last instance's)."""
-    regulator, plant = instances("failing", keep_messages=True)
+def failing(run, capsys, inputs_in_initialization=True):
+    """What fmpy's default logger printed of a run that must fail (as test_fmi_rules: an
+    instance that keeps its messages installs fmpy's one global logger proxy, which later
+    instances with default callbacks can crash on)."""
+    regulator, plant = instances("failing")
+    capsys.readouterr()
     with pytest.raises(FMICallException):
         Loop(run, regulator, plant, inputs_in_initialization).finish()
-    messages = regulator.messages + plant.messages
     regulator.fmu.freeInstance()
     plant.fmu.freeInstance()
-    return "\n".join(messages)
+    return capsys.readouterr().out
 
 
 @pytest.mark.parametrize("inputs_in_initialization", [True, False])
-def test_an_obstacle_over_the_goal_is_refused_naming_it(inputs_in_initialization):
-    messages = failing(course(1, [(0.0, -0.5, 0.3)]), inputs_in_initialization)
-    print(f"over the goal: {messages}")
+def test_an_obstacle_over_the_goal_is_refused_naming_it(inputs_in_initialization, capsys):
+    messages = failing(course(1, [(0.0, -0.5, 0.3)]), capsys, inputs_in_initialization)
+    with capsys.disabled():
+        print(f"over the goal: {messages}")
     assert "obstacle 1 (0, -0.5, 0.3) is over the goal" in messages
 
 
-def test_a_goal_changed_onto_an_obstacle_is_refused_naming_it():
+def test_a_goal_changed_onto_an_obstacle_is_refused_naming_it(capsys):
     run = course(1, [(0.5, -0.5, 0.3)])
     run.goal_changes = [GoalChange(10.0, 0.5, -0.5, 90 * DEG, TAU)]
-    messages = failing(run)
-    print(f"goal changed onto an obstacle: {messages}")
+    messages = failing(run, capsys)
+    with capsys.disabled():
+        print(f"goal changed onto an obstacle: {messages}")
     assert "the goal change at t = 10 s" in messages and "obstacle 1 (0.5, -0.5, 0.3) is over the goal" in messages
 
 
