@@ -26,7 +26,7 @@ from test_ssp import ECOS, SSP, VENV_LIB
 from posereg.master import GoalChange, Loop, Run, closed_loop, instances
 from posereg.native import simulate
 from posereg.paths import PLANT, REGULATOR
-from posereg.setups import CONTROLLERS
+from posereg.setups import CONTROLLERS, sensor, told
 
 DEG = math.pi / 180
 ROBOT = 0.26  # about the Pioneer 3-DX's half width (m)
@@ -97,6 +97,23 @@ def test_without_obstacles_clearance_is_the_documented_constant():
     loop = observed(course(1))
     assert {row[CLEARANCE] for row in loop.rows} == {1e9}
     assert "1e9 m with no obstacle" in loop.regulator.variables["clearance"].description
+
+
+def test_clearance_is_at_the_estimated_pose():
+    """With a motion-capture sensor between plant and regulator (which is told of it), the
+    clearance is that of the estimate (x_est, y_est), not of the noisy inputs."""
+    obstacles = on_plan(1, 1)
+    run = course(1, obstacles, **told("mocap"))
+    run.sensor = sensor("mocap", 7)
+    loop = closed_loop(run, observed=("clearance", "x_est", "y_est"))
+    (x, y, r), gaps = obstacles[0], []
+    for row in loop.rows:
+        clearance, x_est, y_est = row[CLEARANCE:]
+        assert abs(clearance - (math.hypot(x_est - x, y_est - y) - r - ROBOT)) < 1e-12
+        gaps.append(abs(clearance - (math.hypot(row[1] - x, row[2] - y) - r - ROBOT)))
+    print(f"motion capture: least clearance {min(r[CLEARANCE] for r in loop.rows):.4f} m, at most {max(gaps):.1e} m "
+          f"from the true pose's")
+    assert min(r[CLEARANCE] for r in loop.rows) > 0 and 0 < max(gaps) < 0.01
 
 
 @pytest.mark.parametrize("count", [1, 2])
