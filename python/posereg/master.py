@@ -81,8 +81,7 @@ def sensor_instance(name="", fmu_dir=paths.FMU_DIR, keep_messages=False):
 
 class Loop:
     """`run` on an instantiated regulator and plant (fresh or reset). With `record`,
-    `rows` holds a ROW at every communication point, followed by the regulator's `observed`
-    outputs (e.g. `("clearance",)`), read after the ROW's; `pose` and `out` hold the last, and
+    `rows` holds a ROW at every communication point; `pose` and `out` hold the last, and
     once at the stop time, `mse` (of the tracking error over [start, start + tau]) and
     `max_error`. `pose` is the plant's (true) pose, also with a sensor."""
 
@@ -90,7 +89,8 @@ class Loop:
                  sensor: Slave = None, observed=()):
         """`inputs_in_initialization=False`: a master that sets the regulator's pose inputs
         only before each step, never during initialization mode. `sensor`: the PoseSensor
-        instance that `run.sensor` needs."""
+        instance that `run.sensor` needs. `observed`: names of further regulator outputs
+        (e.g. `("clearance",)`) that each row holds after the ROW's."""
         if (sensor is None) != (run.sensor is None):
             raise ValueError("a sensor instance goes with run.sensor's parameters, and only with them")
         self.run, self.regulator, self.plant, self.sensor = run, regulator, plant, sensor
