@@ -82,7 +82,7 @@ def sensor_instance(name="", fmu_dir=paths.FMU_DIR, keep_messages=False):
 class Loop:
     """`run` on an instantiated regulator and plant (fresh or reset). With `record`,
     `rows` holds a ROW at every communication point; `pose` and `out` hold the last, and
-    once at the stop time, `mse` (of the tracking error over [start, start + tau]) and
+    once at the stop time, `mse` (of the tracking error over [start, the planned arrival]) and
     `max_error`. `pose` is the plant's (true) pose, also with a sensor."""
 
     def __init__(self, run: Run, regulator: Slave, plant: Slave, inputs_in_initialization=True, record=True,
@@ -138,7 +138,7 @@ class Loop:
         get_out = partial(rf.fmi2GetReal, rf.component, self.regulator.refs(*OUTPUTS), len(out), out)
         set_command = partial(pf.fmi2SetReal, pf.component, self.plant.refs(*commands), len(command), command)
         step_regulator, step_plant = partial(rf.fmi2DoStep, rf.component), partial(pf.fmi2DoStep, pf.component)
-        arrival = run.start + self.goal["tau"] + h / 2
+        arrival = math.inf  # the planned arrival (output `arrival`), read at the first point
         steps = round((run.stop - run.start) / h)
         squares, samples, max_error = 0.0, 0, 0.0
         changes = list(run.goal_changes)
@@ -153,6 +153,10 @@ class Loop:
                 get_measured()
             set_pose()
             get_out()
+            if k == 0:
+                # the plan as it stands at the first point; tau = 0 leaves it to the limits
+                planned = self.regulator.get("arrival")[0]
+                arrival = (planned if planned > 0 else run.start + self.goal["tau"]) + h / 2
             e1, e2 = out[6], out[7]
             if t <= arrival:
                 squares += e1 * e1 + e2 * e2
