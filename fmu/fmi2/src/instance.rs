@@ -364,17 +364,17 @@ impl<M: Model> Instance<M> {
             return Ok(fmi2OK);
         }
         let time = self.now.time;
-        let told = self.tell_tuned(time)?;
+        let told = if self.now.tuned.is_empty() { fmi2OK } else { self.tell_tuned(time)? };
         let status = self.with_log(|m, log| m.calculate(time, phase, log))?;
         self.now.dirty = false;
         Ok(told.max(status))
     }
 
-    /// Tells the model which tunable parameters were set since it last heard (table order).
+    /// Tells the model which tunable parameters were set since it last heard (table
+    /// order). Out of line: it is rare, and `refresh` runs at every communication point.
+    #[cold]
+    #[inline(never)]
     fn tell_tuned(&mut self, time: f64) -> Outcome {
-        if self.now.tuned.is_empty() {
-            return Ok(fmi2OK);
-        }
         let mut tuned = std::mem::take(&mut self.now.tuned);
         tuned.sort_unstable();
         let names: Vec<&'static str> = tuned.iter().map(|&vr| self.definition.table[vr as usize].name).collect();
@@ -416,6 +416,7 @@ impl<M: Model> Instance<M> {
     /// Writes `values` in turn, each once its variable may be set in this state, through
     /// `apply` (which finds the setter of its type and calls it); a tunable parameter set
     /// in step mode is recorded for `Model::tuned`.
+    #[inline]
     fn write_each<V>(
         &mut self,
         vrs: &[fmi2ValueReference],
@@ -428,12 +429,20 @@ impl<M: Model> Instance<M> {
             settable(v, now.state)?; // outputs are refused here: they have no setter
             apply(v, vr, &mut now.model, value)?;
             now.dirty = true;
-            let tuned = now.state == State::StepComplete && v.role == (Role::Parameter { tunable: true });
-            if tuned && !now.tuned.contains(&vr) {
-                now.tuned.push(vr);
+            if now.state == State::StepComplete && matches!(v.role, Role::Parameter { .. }) {
+                // settable: tunable; told to the model once
+                Self::note_tuned(&mut now.tuned, vr);
             }
         }
         Ok(fmi2OK)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn note_tuned(tuned: &mut Vec<fmi2ValueReference>, vr: fmi2ValueReference) {
+        if !tuned.contains(&vr) {
+            tuned.push(vr);
+        }
     }
 
     /// Writes variables of type `T` through their setters, which may refuse a value.
