@@ -120,13 +120,15 @@ def test_clearance_is_at_the_estimated_pose():
 @pytest.mark.parametrize("name", CONTROLLERS)
 def test_obstacles_on_the_plan_are_kept_clear_of_and_the_goal_reached(name, count):
     obstacles = on_plan(CONTROLLERS[name], count)
-    loop = observed(course(CONTROLLERS[name], obstacles))
+    run = course(CONTROLLERS[name], obstacles)
+    loop = observed(run)
     least = least_clearance(loop, obstacles)
     position, heading = pose_errors(at(loop, TAU), 0.0, 0.0, 0.0)
     print(f"{name}, {count} obstacle(s) {text(obstacles)}: least clearance {least:.4f} m; at tau "
           f"{position:.2e} m, {heading:.4f} deg")
     assert least > 0
     assert position < 0.005 and heading < 0.5
+    bitwise(run, loop)
 
 
 @pytest.mark.parametrize("name", CONTROLLERS)
