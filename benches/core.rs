@@ -50,6 +50,15 @@ fn obstacles(c: &mut Criterion) {
     c.bench_function("plan among 5 obstacles: every candidate blocked, via-poses", |b| {
         b.iter(|| plan_among(black_box(&request), black_box(&scattered), 0.26).unwrap())
     });
+    // the search's bound: a robot walled in by 16 obstacles, every via-pose tried in vain
+    let ring: Vec<Obstacle> = (0..16)
+        .map(|k| PAPER_START.position() + posereg::numerics::geometry::u(k as f64 * std::f64::consts::TAU / 16.0) * 1.2)
+        .map(|c| Obstacle { centre: c, radius: 0.3 })
+        .collect();
+    assert!(plan_among(&request, &ring, 0.26).is_err(), "walled in");
+    c.bench_function("plan among 16 obstacles: walled in, no free path", |b| {
+        b.iter(|| plan_among(black_box(&request), black_box(&ring), 0.26).unwrap_err())
+    });
 }
 
 fn shaped(c: &mut Criterion) {

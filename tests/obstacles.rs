@@ -322,7 +322,7 @@ proptest! {
                 }
             }
             Err(e) => prop_assert!(
-                matches!(e, Error::OverStart { .. } | Error::OverGoal { .. } | Error::NoFreePath { .. }
+                matches!(e, Error::OverStart { .. } | Error::OverGoal { .. } | Error::NoFreePath { .. } | Error::UnsteadyRoute { .. }
                     | Error::NoAdmissibleCandidate { .. }),
                 "{e}"
             ),
@@ -376,4 +376,117 @@ fn with_tau_0_the_legs_arrive_as_early_as_they_can_one_after_the_other() {
             after.t0
         );
     }
+}
+
+#[test]
+fn obstacles_given_to_the_stabiliser_are_refused() {
+    // controller 4 steers straight to the goal with no path to keep clear of them
+    let mut config = Config { controller: posereg::ControllerKind::Stabiliser, ..Config::default() };
+    config.course.obstacles = vec![obstacle(1.5, 1.0, 0.3)];
+    config.course.robot_radius = PIONEER;
+    let e = posereg::start(&config, PAPER_START, 0.0).unwrap_err();
+    assert!(e.to_string().starts_with("obstacles need a controller that follows a plan"), "{e}");
+    config.course.obstacles.clear();
+    assert!(posereg::start(&config, PAPER_START, 0.0).is_ok(), "without them it runs");
+}
+
+/// A seeded uniform generator (splitmix64) for the fixed random scenarios.
+struct Seeded(u64);
+
+impl Seeded {
+    fn uniform(&mut self, low: f64, high: f64) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        low + (high - low) * ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The first `count` random scenarios (start 1 to 5 m from the goal (0, 0, theta_f), 1 to
+/// 4 obstacles of 0.05 to 0.5 m about the straight line, none over the start or the goal,
+/// robot PIONEER, tau 30 s) whose every direct candidate is blocked: via-poses are needed.
+fn blocked_scenarios(count: usize) -> Vec<posereg::Scenario> {
+    let mut random = Seeded(18);
+    let mut found = Vec::new();
+    while found.len() < count {
+        let (distance, bearing) = (random.uniform(1.0, 5.0), random.uniform(-PI, PI));
+        let start = Pose::new(distance * bearing.cos(), distance * bearing.sin(), random.uniform(-PI, PI));
+        let mut scenario = posereg::Scenario { start, ..Default::default() };
+        scenario.config.goal = Pose::new(0.0, 0.0, random.uniform(-PI, PI));
+        let (a, b) = (start.position(), Vec2::ZERO);
+        let across = Vec2::new(a.y - b.y, b.x - a.x) * (1.0 / distance);
+        let n = 1 + (random.uniform(0.0, 4.0) as usize).min(3);
+        let obstacles: Vec<Obstacle> = (0..n)
+            .map(|_| {
+                let c = a + (b - a) * random.uniform(0.15, 0.85) + across * random.uniform(-0.8, 0.8);
+                obstacle(c.x, c.y, random.uniform(0.05, 0.5))
+            })
+            .collect();
+        let over = |p: Vec2| clearance(p, &obstacles, PIONEER) <= 0.0;
+        if over(a) || over(b) {
+            continue;
+        }
+        let request = scenario.config.request(start, 0.0);
+        let among = Surroundings { obstacles: &obstacles, robot_radius: PIONEER };
+        if !matches!(plan_clear_of(&request, &among), Err(Error::Blocked { .. })) {
+            continue;
+        }
+        scenario.config.course.obstacles = obstacles;
+        scenario.config.course.robot_radius = PIONEER;
+        found.push(scenario);
+    }
+    found
+}
+
+#[test]
+fn random_blocked_scenarios_reach_the_goal_clear_of_the_obstacles() {
+    // 40 seeded scenarios that need via-poses, PIC and STC with d = (0.1, -0.1): each
+    // reaches the goal within 5 mm and 0.5 deg at tau with the robot's circle never
+    // touching an obstacle, or is refused with an error naming an obstacle
+    let (mut worst_axle, mut worst_heading, mut least, mut refused, mut legs) = (0.0f64, 0.0f64, f64::INFINITY, 0, 0);
+    let mut failures = Vec::new();
+    for (k, scenario) in blocked_scenarios(40).into_iter().enumerate() {
+        for gains in [Gains::PAPER_PIC, Gains::PAPER_STC] {
+            let mut scenario = scenario.clone();
+            scenario.config.set_gains(gains);
+            let obstacles = scenario.config.course.obstacles.clone();
+            let outcome = match posereg::simulate(&scenario) {
+                Ok(outcome) => outcome,
+                Err(e) => {
+                    let named = e.to_string().contains("obstacle ");
+                    if !named {
+                        failures.push(format!("{k} {:?}: refused without naming an obstacle: {e}", gains.kind()));
+                    }
+                    refused += 1;
+                    println!("{k} {:?} refused: {e}", gains.kind());
+                    continue;
+                }
+            };
+            legs = legs.max(1 + outcome.later_legs.len());
+            let clear = outcome.trajectory.iter().map(|r| clearance(r.pose.position(), &obstacles, PIONEER));
+            let clear = clear.fold(f64::INFINITY, f64::min);
+            let at_tau = outcome.summary.at_tau;
+            let heading = at_tau.heading.to_degrees().abs();
+            (worst_axle, worst_heading, least) =
+                (worst_axle.max(at_tau.axle), worst_heading.max(heading), least.min(clear));
+            if !(at_tau.axle < 5e-3 && heading < 0.5 && clear >= 0.0) {
+                let ends = [scenario.start.position(), Vec2::ZERO].map(|p| clearance(p, &obstacles, PIONEER));
+                failures.push(format!(
+                    "{k} {:?}, {} legs: at tau {:.2e} m, {heading:.3} deg, least clearance {clear:.4} m (start {:.3}, \
+                     goal {:.3})",
+                    gains.kind(),
+                    1 + outcome.later_legs.len(),
+                    at_tau.axle,
+                    ends[0],
+                    ends[1]
+                ));
+            }
+        }
+    }
+    println!(
+        "worst at tau {worst_axle:.2e} m, {worst_heading:.4} deg; least clearance {least:.4} m; refused {refused} of \
+         80; up to {legs} legs"
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -99,12 +99,16 @@ pub fn validate<S>(table: &[Param<S>], s: &S) -> Result<(), Error> {
 }
 
 /// Checks the regulator's parameters, a start pose and a start time t0 (s); waypoints
-/// need a controller that plans (their times are the route's to check: `plan_route`).
+/// and obstacles need a controller that plans (the waypoints' times are the route's to
+/// check: `plan_route`).
 fn validate_start(config: &Config, start: &Pose, t0: f64) -> Result<(), Error> {
     validate(MEASURED_POSE, start)?;
     validate(REGULATOR, config)?;
     if !config.controller.plans() && !config.course.waypoints.is_empty() {
         return Err(Error::WaypointsUnplanned);
+    }
+    if !config.controller.plans() && !config.course.obstacles.is_empty() {
+        return Err(Error::ObstaclesUnplanned);
     }
     check_time_law(config).map_err(Error::TimeLaw)?;
     Parameter::StartTime.check(t0).map(|_| ())

@@ -27,6 +27,8 @@ pub enum Error {
     EmptyRun { start_time: f64, stop_time: f64 },
     /// Waypoints given to the stabiliser, which plans nothing.
     WaypointsUnplanned,
+    /// Obstacles given to the stabiliser, which plans nothing to keep clear of them.
+    ObstaclesUnplanned,
     /// Values the time law cannot run with.
     TimeLaw(Conflict),
     /// No plan could be made.
@@ -104,6 +106,11 @@ impl fmt::Display for Error {
                 f,
                 "waypoints need a controller that follows a plan (PIC, STC or the tracker): the stabiliser \
                  (controller 4) steers to the goal without one"
+            ),
+            Error::ObstaclesUnplanned => write!(
+                f,
+                "obstacles need a controller that follows a plan (PIC, STC or the tracker): the stabiliser \
+                 (controller 4) steers straight to the goal, with no path to keep clear of them"
             ),
             Error::TimeLaw(ref conflict) => write!(f, "{conflict}"),
             Error::Plan(ref e) => write!(f, "{e}"),

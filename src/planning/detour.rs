@@ -2,12 +2,12 @@
 //! colliding candidates dropped, and where no candidate is free, a small search of
 //! via-poses around the obstacle that blocks: legs from rest to rest, one plan each.
 
-use crate::numerics::geometry::{n, u, Pose};
+use crate::numerics::geometry::{n, u, wrap, Pose};
 use crate::planning::course::Obstacle;
 use crate::planning::error::Error;
 use crate::planning::obstacles::{clearance, nearest, segment_clearance, Surroundings, MARGIN};
-use crate::planning::options::{Request, Target};
-use crate::planning::planner::{plan, plan_along, plan_along_clear_of, plan_clear_of, Plan};
+use crate::planning::options::{Options, Request, Target};
+use crate::planning::planner::{plan, plan_along, plan_along_clear_of, plan_clear_of, Plan, ALONG};
 use std::f64::consts::TAU;
 
 /// Via positions on the ring around the blocking obstacle: this many, evenly spaced from
@@ -26,8 +26,29 @@ const RING_GAP: f64 = 1.5 * MARGIN;
 /// exp(-s / l) per metre s of path (METHOD.md 11.2). Routes with a short leg are taken
 /// only where no other is found.
 const MIN_LEG: f64 = 8.0;
-/// After the first free route, this many more via-poses are tried for a shorter one.
+/// After the first free route, at most this many more via-poses are tried for a shorter
+/// one, and only those whose straight-line length is under the route's by more than
+/// NEAR (a route within NEAR of every other via's lower bound is kept).
 const MORE_VIAS: usize = 4;
+const NEAR: f64 = 0.1;
+/// The last leg's time is shared out as if it were this much longer (in units of l): the
+/// accuracy at tau is set there, and STC (with the paper's k2) ends a leg from rest
+/// within 0.5 deg only with time to spare: a leg of 1.66 m from a via-pose ended 2.8 deg
+/// off in 9.1 s, 0.1 deg in 15 s. On the 40 random blocked scenarios of
+/// tests/obstacles.rs (PIC and STC), 0, 10, 20 and 40 l left 19, 14, 6 and 5 runs
+/// outside 5 mm / 0.5 deg at tau.
+const FINAL_SETTLE: f64 = 40.0;
+/// A leg from a via-pose whose l |kappa| peaks above this is sharp: it pivots about a
+/// point within l / SHARP of the axle, which PIC and STC, steering the controlled point
+/// only, follow badly.
+const SHARP: f64 = 5.0;
+/// The least difference (rad) between two headings a via position is tried with.
+const TURN: f64 = 15.0 * std::f64::consts::PI / 180.0;
+/// The search plans its legs on a grid of cubics' start angles at least this coarse
+/// (rad; a multiple of the request's phi_step, so the request's grid holds it): about a
+/// third of the candidates. The route found is planned again on the request's grid,
+/// which holds every candidate of the coarse one, so its legs are free too.
+const COARSE_STEP: f64 = 30.0 * std::f64::consts::PI / 180.0;
 /// The most leg plans one search makes, its cost bound (a heading-exact plan among a few
 /// obstacles costs about 0.4 ms): on the pairs of RING_ANGLES, 60 found the routes 100
 /// did.
@@ -94,7 +115,11 @@ pub fn legs_among(
         Err(e) => return Err(e),
     };
     let route = search.detour(request, blocker.0);
-    let route = route.ok_or(Error::NoFreePath { index: blocker.0, obstacle: blocker.1 })?;
+    let (index, obstacle) = blocker;
+    let route = route.ok_or(Error::NoFreePath { index, obstacle })?;
+    if route.iter().skip(1).any(|(leg, plan)| sharp(leg, plan)) {
+        return Err(Error::UnsteadyRoute { index, obstacle, shortest: MIN_LEG * request.l });
+    }
     Ok(search.retimed(request, route))
 }
 
@@ -110,11 +135,28 @@ fn is_short(leg: &Request) -> bool {
     (leg.goal.position() - leg.start.position()).norm() < MIN_LEG * leg.l
 }
 
-/// How a route ranks: those without a short leg first, each by length (m).
+/// Whether a leg's plan leaves off the heading it starts with: from a via-pose, where the
+/// robot stands at rest, a start mismatch steps z_d by l times it, and the heading error
+/// left is recovered only like exp(-s / l) along the leg (MIN_LEG).
+fn off_heading(plan: &Plan) -> bool {
+    plan.chosen.mismatch.is_some_and(|m| m >= ALONG)
+}
+
+/// Whether a leg's path bends sharper than SHARP.
+fn sharp(leg: &Request, plan: &Plan) -> bool {
+    plan.chosen.bends.is_some_and(|b| leg.l * b.peak_curvature > SHARP)
+}
+
+/// How a route ranks: those without a short leg, and with every leg from a via-pose
+/// leaving along its heading, first; each by length (m).
 type Rank = (bool, f64);
 
 fn rank(route: &Route) -> Rank {
-    (route.iter().any(|(leg, _)| is_short(leg)), length(route))
+    let weak = route
+        .iter()
+        .enumerate()
+        .any(|(k, (leg, plan))| is_short(leg) || (k > 0 && (off_heading(plan) || sharp(leg, plan))));
+    (weak, length(route))
 }
 
 /// The best route found so far, and how many via-poses were tried since the first.
@@ -143,10 +185,10 @@ impl Best {
         self.since >= MORE_VIAS
     }
 
-    /// Whether a route found ranks before any of a via-pose with this rank's lower bound
-    /// (whether its straight legs are short, its straight-line length).
+    /// Whether a route found ranks before, or within NEAR of, any of a via-pose with this
+    /// rank's lower bound (whether its straight legs are short, its straight-line length).
     fn beats(&self, estimate: Rank) -> bool {
-        self.route.is_some() && self.rank <= estimate
+        self.route.is_some() && self.rank <= (estimate.0, estimate.1 * (1.0 + NEAR))
     }
 }
 
@@ -171,10 +213,12 @@ struct Tried {
 }
 
 impl Search<'_> {
-    /// The direct plan of a leg, while the budget lasts.
+    /// The direct plan of a leg on the coarse grid (COARSE_STEP), while the budget lasts.
     fn leg(&mut self, request: &Request) -> Outcome {
         self.budget = self.budget.checked_sub(1)?;
-        Some(self.plan(request))
+        let step = request.options.phi_step;
+        let options = Options { phi_step: step * (COARSE_STEP / step).round().max(1.0), ..request.options };
+        Some(self.plan(&Request { options, ..*request }))
     }
 
     /// The direct plan of a leg: from a via-pose, where the robot stands at rest after
@@ -192,10 +236,12 @@ impl Search<'_> {
     /// around what blocked it.
     fn detour(&mut self, request: &Request, blocker: usize) -> Option<Route> {
         let mut tried = Vec::new();
-        if let Some(route) = self.through_one(request, blocker, Some(&mut tried)) {
-            return Some(route);
-        }
         let mut best = Best::default();
+        best.offer(self.through_one(request, blocker, Some(&mut tried)));
+        if best.route.is_some() && !best.rank.0 {
+            return best.route;
+        }
+        best.since = 0;
         for Tried { estimate, legs: [(first, before), (second, after)] } in tried {
             if best.is_done() || self.budget == 0 {
                 break;
@@ -203,7 +249,10 @@ impl Search<'_> {
             if best.beats(estimate) {
                 continue;
             }
-            let after = after.or_else(|| self.leg(&second));
+            let before = match after {
+                Some(Ok(_) | Err(Error::Blocked { .. })) => before.or_else(|| self.leg(&first)),
+                _ => before,
+            };
             let route = match (before, after) {
                 (Some(Ok(a)), Some(Err(Error::Blocked { index, .. }))) => {
                     self.through_one(&second, index, None).map(|rest| [vec![(first, a)], rest].concat())
@@ -219,7 +268,8 @@ impl Search<'_> {
     }
 
     /// The shortest free route through one via-pose on the ring around obstacle
-    /// `blocker` (`vias`), both legs planned directly; each via-pose tried is recorded
+    /// `blocker` (`vias`), both legs planned directly, the one from the via first; each
+    /// via-pose tried is recorded
     /// in `tried`. A via's straight-line length bounds its route's from below: a via
     /// that cannot beat the best route found is skipped, and the search stops MORE_VIAS
     /// after the first found.
@@ -233,9 +283,11 @@ impl Search<'_> {
                 continue;
             }
             let (first, second) = split(request, via);
-            let before = self.leg(&first);
-            let after = match &before {
-                Some(Ok(_)) => self.leg(&second),
+            // the leg from the via first: one that cannot leave along the via's heading
+            // makes a weak route, worth its first leg only while none is found
+            let after = self.leg(&second);
+            let before = match &after {
+                Some(Ok(b)) if !off_heading(b) || best.route.is_none() => self.leg(&first),
                 _ => None,
             };
             best.offer(match (&before, &after) {
@@ -250,20 +302,21 @@ impl Search<'_> {
     }
 
     /// The via-poses around obstacle `blocker`: positions on its ring (RING_ANGLES,
-    /// RING_GAP) that keep MARGIN from every obstacle, heading along the ring in the
-    /// sense that leads towards the goal (on the pairs of RING_ANGLES, adding the
-    /// start-to-goal heading as a second via per position found 45 routes, not 55: the
-    /// budget went on vias that fail). Those with a short straight leg (MIN_LEG) last,
-    /// and before them those whose straight legs start -> via -> goal cross an obstacle
-    /// (the same routes, found 10 % sooner); each group by straight-line length, and
-    /// with it the rank that bounds their routes' from below.
+    /// RING_GAP) that keep MARGIN from every obstacle, each with up to three headings
+    /// (those more than TURN apart, in this order): along the ring in the sense that
+    /// leads towards the goal, towards the goal, and the goal's (a leg from the via-pose
+    /// must leave along its heading, `rank`, and one along the goal's arrives on it
+    /// nearly straight, forward or backward). Those with a short straight leg (MIN_LEG) last, and before them those
+    /// whose straight legs start -> via -> goal cross an obstacle (the same routes, found
+    /// 10 % sooner); each group by straight-line length, and with it the rank that
+    /// bounds their routes' from below.
     fn vias(&self, request: &Request, blocker: usize) -> Vec<(Rank, Pose)> {
         let Surroundings { obstacles, robot_radius } = self.among;
         let Some(obstacle) = obstacles.get(blocker) else { return Vec::new() };
         let (start, goal) = (request.start.position(), request.goal.position());
         let ahead = goal - start;
         let ring = obstacle.radius + robot_radius + RING_GAP;
-        let mut vias = Vec::with_capacity(RING_ANGLES);
+        let mut vias = Vec::with_capacity(2 * RING_ANGLES);
         for k in 0..RING_ANGLES {
             let angle = ahead.angle() + k as f64 * TAU / RING_ANGLES as f64;
             let at = obstacle.centre + u(angle) * ring;
@@ -276,41 +329,51 @@ impl Search<'_> {
             let short = before.min(after) < MIN_LEG * request.l;
             let straight = |a, b| segment_clearance(a, b, obstacles, robot_radius) > 0.0;
             let blocked = !(straight(start, at) && straight(at, goal));
-            vias.push((short, blocked, before + after, Pose::new(at.x, at.y, tangent.angle())));
+            let key = (short, blocked, before + after);
+            let mut headings: Vec<f64> = Vec::with_capacity(3);
+            for heading in [tangent.angle(), (goal - at).angle(), request.goal.theta] {
+                if headings.iter().all(|h| wrap(heading - h).abs() > TURN) {
+                    headings.push(heading);
+                    vias.push((key, Pose::new(at.x, at.y, heading)));
+                }
+            }
         }
-        vias.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)).then(a.2.total_cmp(&b.2)));
-        vias.into_iter().map(|(short, _, length, via)| ((short, length), via)).collect()
+        // stable: the tangent's first at each position
+        vias.sort_by(|a, b| (a.0 .0, a.0 .1).cmp(&(b.0 .0, b.0 .1)).then(a.0 .2.total_cmp(&b.0 .2)));
+        vias.into_iter().map(|((short, _, length), via)| ((short, length), via)).collect()
     }
 
-    /// The route's legs with their goals, the time shared out in proportion to the
-    /// legs' lengths (equal mean speeds), each leg replanned for its new time; the route
-    /// as found when a replan fails (a limit that the new time breaks). With tau = 0
+    /// The route's legs with their goals, planned again on the request's grid (the
+    /// search's were coarse), the time shared out in proportion to the legs' lengths,
+    /// the last's with FINAL_SETTLE more (the legs before it at equal mean speeds, so
+    /// equal peaks, the last slower); at the search's times when that fails (a
+    /// limit that the new time breaks), and as found when that fails too. With tau = 0
     /// (the shaped law's "as early as the limits allow") every leg arrives as early as
-    /// it can, each moved to start when the one before arrives (a path does not depend
-    /// on its t0).
+    /// it can, each starting when the one before arrives (a path does not depend on its
+    /// t0).
     fn retimed(&mut self, request: &Request, route: Route) -> Vec<(Pose, Plan)> {
-        let mut t0 = request.t0;
-        if request.tau == 0.0 {
-            let shifted = |(leg, mut plan): (Request, Plan)| {
-                plan.reference.t0 = t0;
-                t0 += plan.reference.tau;
-                (leg.goal, plan)
-            };
-            return route.into_iter().map(shifted).collect();
-        }
-        let total = length(&route);
+        let last = route.len() - 1;
+        let weight = |k: usize| route[k].1.chosen.length + if k == last { FINAL_SETTLE * request.l } else { 0.0 };
+        let total: f64 = (0..route.len()).map(weight).sum();
         let end = request.t0 + request.tau;
-        let mut legs = Vec::with_capacity(route.len());
-        for (k, (leg, plan)) in route.iter().enumerate() {
-            let tau = if k + 1 == route.len() { end - t0 } else { request.tau * plan.chosen.length / total };
-            let retimed = Request { t0, tau, ..*leg };
-            match self.plan(&retimed) {
-                Ok(plan) => legs.push((leg.goal, plan)),
-                Err(_) => return route.into_iter().map(|(leg, plan)| (leg.goal, plan)).collect(),
+        let shared = |k: usize, t0: f64| match k + 1 == route.len() {
+            true => end - t0,
+            false => request.tau * weight(k) / total,
+        };
+        let found = |k: usize, _| route[k].0.tau;
+        let replanned = |tau: &dyn Fn(usize, f64) -> f64| {
+            let mut t0 = request.t0;
+            let mut legs = Vec::with_capacity(route.len());
+            for (k, (leg, _)) in route.iter().enumerate() {
+                let tau = if request.tau == 0.0 { 0.0 } else { tau(k, t0) };
+                let plan = self.plan(&Request { t0, tau, ..*leg }).ok()?;
+                t0 += plan.reference.tau;
+                legs.push((leg.goal, plan));
             }
-            t0 += tau;
-        }
-        legs
+            Some(legs)
+        };
+        (replanned(&shared).or_else(|| replanned(&found)))
+            .unwrap_or_else(|| route.into_iter().map(|(leg, plan)| (leg.goal, plan)).collect())
     }
 }
 

@@ -43,6 +43,10 @@ pub enum Error {
     /// Neither a direct path nor any via-pose tried is free; `index` blocks the best
     /// direct candidate.
     NoFreePath { index: usize, obstacle: Obstacle },
+    /// Only free routes the controllers end off the goal were found around obstacle
+    /// `index` (which blocks the best direct candidate): each with a leg shorter than
+    /// `shortest` (m) or one that leaves a via-pose off its heading (`detour`).
+    UnsteadyRoute { index: usize, obstacle: Obstacle, shortest: f64 },
     /// An obstacle whose centre or radius is not finite, or whose radius is not > 0.
     InvalidObstacle { index: usize, obstacle: Obstacle },
     /// A robot radius that is not finite or is negative (m).
@@ -148,6 +152,13 @@ impl fmt::Display for Error {
                 f,
                 "no free path: {} blocks every candidate and every via-pose tried (the robot's circle must keep \
                  at least {MARGIN} m from each obstacle); move it, or the start or the goal",
+                Named(index, obstacle)
+            ),
+            Error::UnsteadyRoute { index, ref obstacle, shortest } => write!(
+                f,
+                "no steady route: {} blocks every candidate, and every free route around it has a leg under \
+                 {shortest} m or one leaving a via-pose off its heading, which the trackers end off the goal; \
+                 move it, or the start or the goal",
                 Named(index, obstacle)
             ),
             Error::InvalidObstacle { index, ref obstacle } => write!(

@@ -30,7 +30,7 @@ pub struct Plan {
 /// Start distance under which the shaped point counts as on its goal (m).
 const ON_GOAL: f64 = 1e-6;
 /// A start mismatch below this (rad) leaves along the heading (`plan_along`).
-const ALONG: f64 = 1e-9;
+pub const ALONG: f64 = 1e-9;
 /// Costs closer than this tie; ties go to the shorter path.
 const TIE: f64 = 1e-9;
 /// Steps of the nominal motion that checks the limits: the peaks are within 1 % of a
