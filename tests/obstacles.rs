@@ -232,8 +232,17 @@ fn obstacles_over_the_start_or_the_goal_are_refused() {
     let e = plan_among(&request, &[obstacle(0.0, -0.5, 0.3)], PIONEER).unwrap_err();
     assert_eq!(e, Error::OverGoal { index: 0, obstacle: obstacle(0.0, -0.5, 0.3) });
     assert!(e.to_string().starts_with("obstacle 1 (0, -0.5, 0.3) is over the goal"), "{e}");
-    // a robot beside an obstacle, not on it, is planned
+    // a robot beside an obstacle, not on it, is planned at the goal; at the start only
+    // with START_GAP to spare for the start's transient
     assert!(plan_among(&request, &[obstacle(0.0, -0.6, 0.3)], PIONEER).is_ok());
+    let e = plan_among(&request, &[obstacle(3.0, 2.58, 0.3)], PIONEER).unwrap_err();
+    assert!(matches!(e, Error::NearStart { index: 0, .. }), "{e}");
+    assert_eq!(
+        e.to_string(),
+        "obstacle 1 (3, 2.58, 0.3) is 20 mm from the robot's circle at the start, under the 50 mm the start's \
+         transient needs; move the obstacle or the start"
+    );
+    assert!(plan_among(&request, &[obstacle(3.0, 2.62, 0.3)], PIONEER).is_ok());
 }
 
 #[test]
@@ -322,7 +331,7 @@ proptest! {
                 }
             }
             Err(e) => prop_assert!(
-                matches!(e, Error::OverStart { .. } | Error::OverGoal { .. } | Error::NoFreePath { .. } | Error::UnsteadyRoute { .. }
+                matches!(e, Error::OverStart { .. } | Error::OverGoal { .. } | Error::NoFreePath { .. } | Error::UnsteadyRoute { .. } | Error::NearStart { .. }
                     | Error::NoAdmissibleCandidate { .. }),
                 "{e}"
             ),
@@ -439,6 +448,9 @@ fn blocked_scenarios(count: usize) -> Vec<posereg::Scenario> {
     found
 }
 
+/// How many random blocked scenarios the closed-loop test runs.
+const SCENARIOS: usize = 40;
+
 #[test]
 fn random_blocked_scenarios_reach_the_goal_clear_of_the_obstacles() {
     // 40 seeded scenarios that need via-poses, PIC and STC with d = (0.1, -0.1): each
@@ -446,7 +458,7 @@ fn random_blocked_scenarios_reach_the_goal_clear_of_the_obstacles() {
     // touching an obstacle, or is refused with an error naming an obstacle
     let (mut worst_axle, mut worst_heading, mut least, mut refused, mut legs) = (0.0f64, 0.0f64, f64::INFINITY, 0, 0);
     let mut failures = Vec::new();
-    for (k, scenario) in blocked_scenarios(40).into_iter().enumerate() {
+    for (k, scenario) in blocked_scenarios(SCENARIOS).into_iter().enumerate() {
         for gains in [Gains::PAPER_PIC, Gains::PAPER_STC] {
             let mut scenario = scenario.clone();
             scenario.config.set_gains(gains);
@@ -486,7 +498,8 @@ fn random_blocked_scenarios_reach_the_goal_clear_of_the_obstacles() {
     }
     println!(
         "worst at tau {worst_axle:.2e} m, {worst_heading:.4} deg; least clearance {least:.4} m; refused {refused} of \
-         80; up to {legs} legs"
+         {}; up to {legs} legs",
+        2 * SCENARIOS
     );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -42,6 +42,13 @@ const FINAL_SETTLE: f64 = 40.0;
 /// point within l / SHARP of the axle, which PIC and STC, steering the controlled point
 /// only, follow badly.
 const SHARP: f64 = 5.0;
+/// The least clearance (m) of the robot's circle at the run's start: the path may pass
+/// an obstacle there as close as the start is, and the closed loop's start transient
+/// swings the axle off it (MARGIN's measurements): on the random blocked scenarios of
+/// tests/obstacles.rs, starts 4 and 13 mm from an obstacle touched it by 9 and 10 mm
+/// (the swing 1.3 and 2.3 cm), one 8.3 cm away kept 8.3 cm. Twice the swing seen. (At
+/// the goal the tracking error is sub-mm: goals 3 and 8 mm away kept 2.9 and 7.2 mm.)
+pub const START_GAP: f64 = 0.05;
 /// The least difference (rad) between two headings a via position is tried with.
 const TURN: f64 = 15.0 * std::f64::consts::PI / 180.0;
 /// The search plans its legs on a grid of cubics' start angles at least this coarse
@@ -104,6 +111,10 @@ pub fn legs_among(
     if let Some(index) = over(&request.start) {
         return Err(Error::OverStart { index, obstacle: obstacles[index] });
     }
+    let near = nearest(request.start.position(), obstacles, robot_radius).filter(|n| n.1 < START_GAP);
+    if let (Some((index, clearance)), Departure::Start) = (near, departure) {
+        return Err(Error::NearStart { index, obstacle: obstacles[index], clearance, least: START_GAP });
+    }
     if let Some(index) = over(&request.goal) {
         return Err(Error::OverGoal { index, obstacle: obstacles[index] });
     }
@@ -147,15 +158,15 @@ fn sharp(leg: &Request, plan: &Plan) -> bool {
     plan.chosen.bends.is_some_and(|b| leg.l * b.peak_curvature > SHARP)
 }
 
-/// How a route ranks: those without a short leg, and with every leg from a via-pose
-/// leaving along its heading, first; each by length (m).
+/// How a route ranks: those without a short leg or a sharp one from a via-pose first,
+/// each by length (m). (A leg from a via-pose off its heading is not ranked down: on the
+/// 120 random blocked scenarios of tests/obstacles.rs that found no better route, and
+/// cost 4 times the leg plans on the via-pose benchmark; the search prefers the via
+/// headings a leg can leave along, `through_one`.)
 type Rank = (bool, f64);
 
 fn rank(route: &Route) -> Rank {
-    let weak = route
-        .iter()
-        .enumerate()
-        .any(|(k, (leg, plan))| is_short(leg) || (k > 0 && (off_heading(plan) || sharp(leg, plan))));
+    let weak = route.iter().enumerate().any(|(k, (leg, plan))| is_short(leg) || (k > 0 && sharp(leg, plan)));
     (weak, length(route))
 }
 

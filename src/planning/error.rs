@@ -38,6 +38,10 @@ pub enum Error {
     Blocked { index: usize, obstacle: Obstacle },
     /// The robot's circle at the start pose overlaps obstacle `index`.
     OverStart { index: usize, obstacle: Obstacle },
+    /// The robot's circle at the run's start is within `least` (m) of obstacle `index`,
+    /// at `clearance` (m): the start transient would swing it into the obstacle
+    /// (`detour::START_GAP`).
+    NearStart { index: usize, obstacle: Obstacle, clearance: f64, least: f64 },
     /// The robot's circle at the goal pose overlaps obstacle `index`.
     OverGoal { index: usize, obstacle: Obstacle },
     /// Neither a direct path nor any via-pose tried is free; `index` blocks the best
@@ -142,6 +146,14 @@ impl fmt::Display for Error {
                 f,
                 "{} is over the start: the robot's circle there overlaps it; move the obstacle or the start",
                 Named(index, obstacle)
+            ),
+            Error::NearStart { index, ref obstacle, clearance, least } => write!(
+                f,
+                "{} is {:.0} mm from the robot's circle at the start, under the {:.0} mm the start's transient \
+                 needs; move the obstacle or the start",
+                Named(index, obstacle),
+                clearance * 1e3,
+                least * 1e3
             ),
             Error::OverGoal { index, ref obstacle } => write!(
                 f,
