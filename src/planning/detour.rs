@@ -286,21 +286,26 @@ impl Search<'_> {
     /// after the first found.
     fn through_one(&mut self, request: &Request, blocker: usize, mut tried: Option<&mut Vec<Tried>>) -> Option<Route> {
         let mut best = Best::default();
+        // the positions whose leg from the start was blocked: not tried with another heading
+        let mut unreached = Vec::new();
         for (estimate, via) in self.vias(request, blocker) {
             if best.is_done() || self.budget == 0 {
                 break;
             }
-            if best.beats(estimate) {
+            if best.beats(estimate) || unreached.contains(&via.position()) {
                 continue;
             }
             let (first, second) = split(request, via);
             // the leg from the via first: one that cannot leave along the via's heading
-            // makes a weak route, worth its first leg only while none is found
+            // is worth its first leg only while no route is found
             let after = self.leg(&second);
             let before = match &after {
                 Some(Ok(b)) if !off_heading(b) || best.route.is_none() => self.leg(&first),
                 _ => None,
             };
+            if let Some(Err(Error::Blocked { .. })) = before {
+                unreached.push(via.position());
+            }
             best.offer(match (&before, &after) {
                 (Some(Ok(a)), Some(Ok(b))) => Some(vec![(first, a.clone()), (second, b.clone())]),
                 _ => None,
