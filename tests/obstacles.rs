@@ -503,3 +503,43 @@ fn random_blocked_scenarios_reach_the_goal_clear_of_the_obstacles() {
     );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+#[test]
+fn a_goal_changed_mid_run_keeps_clear_of_an_obstacle_on_its_way() {
+    // the goal changed at 10 s to (2, -1, 0 deg), arriving at 30 s; an obstacle of
+    // 0.15 m where the new path without it runs farthest from the first plan (which
+    // keeps clear of it by more than the margin): the new path goes around it
+    use posereg::runtime::sim::GoalChange;
+    let change = GoalChange { t: 10.0, goal: Pose::new(2.0, -1.0, 0.0), tau: 30.0 };
+    let scenario = |gains, obstacles: Vec<Obstacle>| {
+        let mut s = posereg::Scenario { goal_changes: vec![change], ..Default::default() };
+        s.config.set_gains(gains);
+        s.config.course.obstacles = obstacles;
+        s.config.course.robot_radius = PIONEER;
+        s
+    };
+    for gains in [Gains::PAPER_PIC, Gains::PAPER_STC] {
+        let free = posereg::simulate(&scenario(gains, Vec::new())).unwrap();
+        let first = free.plan.as_ref().unwrap();
+        let off_first = |p: Vec2| least_clearance(first, &[obstacle(p.x, p.y, 0.15)], PIONEER);
+        let after = free.trajectory.iter().filter(|r| r.t > 12.0 && r.t < 28.0).map(|r| r.pose.position());
+        let at = after.max_by(|a, b| off_first(*a).total_cmp(&off_first(*b))).unwrap();
+        let on = obstacle(at.x, at.y, 0.15);
+        assert!(off_first(at) > MARGIN, "the first plan passes it");
+        let outcome = posereg::simulate(&scenario(gains, vec![on])).unwrap();
+        assert!(outcome.replans.len() == 1 && outcome.replans[0].path.is_some(), "{:?}", outcome.replans);
+        let least = outcome.trajectory.iter().map(|r| clearance(r.pose.position(), &[on], PIONEER));
+        let least = least.fold(f64::INFINITY, f64::min);
+        let at_tau = outcome.summary.at_tau;
+        println!(
+            "{:?}: least clearance {least:.4} m, at tau {:.2e} m and {:.4} deg",
+            gains.kind(),
+            at_tau.axle,
+            at_tau.heading.to_degrees()
+        );
+        assert!(least > 0.0 && at_tau.axle < 5e-3 && at_tau.heading.to_degrees().abs() < 0.5);
+        // the new goal over an obstacle is refused, naming it
+        let e = posereg::simulate(&scenario(gains, vec![obstacle(2.0, -0.9, 0.2)])).unwrap_err().to_string();
+        assert!(e.starts_with("the goal change at t = 10 s: obstacle 1 (2, -0.9, 0.2) is over the goal"), "{e}");
+    }
+}

@@ -107,7 +107,7 @@ pub fn legs_among(
             return Err(Error::InvalidObstacle { index, obstacle });
         }
     }
-    let over = |pose: &Pose| nearest(pose.position(), obstacles, robot_radius).filter(|n| n.1 <= 0.0).map(|n| n.0);
+    let over = |pose: &Pose| over(pose, obstacles, robot_radius);
     if let Some(index) = over(&request.start) {
         return Err(Error::OverStart { index, obstacle: obstacles[index] });
     }
@@ -132,6 +132,11 @@ pub fn legs_among(
         return Err(Error::UnsteadyRoute { index, obstacle, shortest: MIN_LEG * request.l });
     }
     Ok(search.retimed(request, route))
+}
+
+/// The obstacle (index) that the robot's circle at `pose` overlaps, if any.
+pub fn over(pose: &Pose, obstacles: &[Obstacle], robot_radius: f64) -> Option<usize> {
+    nearest(pose.position(), obstacles, robot_radius).filter(|n| n.1 <= 0.0).map(|n| n.0)
 }
 
 /// A route: the legs' requests and plans, in order.

@@ -324,7 +324,14 @@ pub fn plan_clear_of(request: &Request, among: &Surroundings) -> Result<Plan, Er
 /// As `plan_along`, it prefers a path that leaves along the heading: the robot is moving
 /// along it.
 pub fn plan_continuing(request: &Request, from: &Continuation) -> Result<Plan, Error> {
-    Task { along: true, ..Task::new(request, Some(*from), Surroundings::NONE) }.plan()
+    plan_continuing_clear_of(request, from, &Surroundings::NONE)
+}
+
+/// As `plan_continuing`, dropping the candidates that collide (`plan_clear_of`): a goal
+/// changed among obstacles. With no via-pose: the new path continues the running
+/// motion, which a via-pose, reached at rest, would have to stop first.
+pub fn plan_continuing_clear_of(request: &Request, from: &Continuation, among: &Surroundings) -> Result<Plan, Error> {
+    Task { along: true, ..Task::new(request, Some(*from), *among) }.plan()
 }
 
 /// Plans the request as `plan` does, choosing among the admissible candidates that

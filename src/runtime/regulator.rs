@@ -10,10 +10,11 @@ use crate::control::sample::Sample;
 use crate::numerics::geometry::{frame, wrap, Direction, Pose, Vec2};
 use crate::planning::candidate::Assessed;
 use crate::planning::course::Course;
+use crate::planning::detour::over;
 use crate::planning::error::Error;
 use crate::planning::obstacles::Surroundings;
 use crate::planning::options::{DirectionMode, Follower, Options, PlannerKind, Request, Target};
-use crate::planning::planner::{plan_along, plan_continuing, replan_clear_of, Plan};
+use crate::planning::planner::{plan_along_clear_of, plan_continuing_clear_of, replan_clear_of, Plan};
 use crate::planning::reference::{Reference, Shape};
 use crate::planning::route::plan_course;
 use crate::robot::command::Command;
@@ -455,9 +456,13 @@ impl Regulator {
     /// would reverse v at once), in either when no path fits that way or the reference
     /// is at rest (after the arrival). Before it, the route's waypoints stay as planned
     /// (the robot stops at each) and only the last leg, not begun yet, is planned again,
-    /// from the last waypoint at rest. An arrival less than FINAL_WINDOW tau after the
-    /// new path's start is refused, as any planning failure, with `Error::GoalChange`
-    /// naming the change; the regulator is then unchanged.
+    /// from the last waypoint at rest. The new path keeps clear of `config.course`'s
+    /// obstacles (`planner::plan_continuing_clear_of`), with no via-pose: it continues
+    /// the running motion, which a via-pose, reached at rest, would stop; where every
+    /// candidate collides the change is refused naming the obstacle (`Error::Blocked`),
+    /// as is a new goal over one (`Error::OverGoal`). An arrival less than FINAL_WINDOW
+    /// tau after the new path's start is refused, as any planning failure, with
+    /// `Error::GoalChange` naming the change; the regulator is then unchanged.
     pub fn retarget(&mut self, config: &Config, t: f64, pose: &Pose) -> Result<Option<Plan>, Error> {
         let changed = |error| Error::GoalChange { t, error: Box::new(error) };
         let Guide::Route(legs) = &mut self.guide else {
@@ -476,6 +481,11 @@ impl Regulator {
         if arrival.is_nan() || arrival - from < least {
             return Err(changed(Error::ArrivalTooSoon { arrival, from, least }));
         }
+        let Course { obstacles, robot_radius, .. } = &config.course;
+        if let Some(index) = over(&config.goal, obstacles, *robot_radius) {
+            return Err(changed(Error::OverGoal { index, obstacle: obstacles[index] }));
+        }
+        let among = Surroundings { obstacles, robot_radius: *robot_radius };
         let mut request = config.request(start, from);
         (request.goal, request.tau) = (goal, arrival - from);
         let plan = match running {
@@ -485,10 +495,10 @@ impl Regulator {
                 let mut ahead = request;
                 ahead.options.direction_mode = forced(reference.direction);
                 let moving = motion.speed > 0.0 && request.options.direction_mode == DirectionMode::Auto;
-                let kept = moving.then(|| plan_continuing(&ahead, &motion).ok()).flatten();
-                kept.map_or_else(|| plan_continuing(&request, &motion), Ok).map_err(changed)?
+                let kept = moving.then(|| plan_continuing_clear_of(&ahead, &motion, &among).ok()).flatten();
+                kept.map_or_else(|| plan_continuing_clear_of(&request, &motion, &among), Ok).map_err(changed)?
             }
-            false => plan_along(&request)
+            false => plan_along_clear_of(&request, &among)
                 .map_err(|e| changed(Error::Leg { leg: last + 1, legs: last + 1, error: e.into() }))?,
         };
         // the leg's duration from its start: the final window's share
