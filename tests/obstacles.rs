@@ -214,9 +214,9 @@ fn a_large_obstacle_between_start_and_goal_takes_a_via_pose() {
     for leg in &legs {
         assert!(least_slack(leg, &obstacles, PIONEER, 0.1, 4000) >= -RESOLUTION / 2.0);
     }
-    // the last leg, 1 m in 5 s from rest with its controller from rest (the disturbance
-    // not yet learnt), ends 0.42 (STC) to 0.49 deg (PIC) off: within 1 deg
-    assert_closed_loops(&legs, &obstacles, 1.0);
+    // the last leg, with its controller from rest (the disturbance not yet learnt),
+    // ends 0.014 (PIC) and 0.003 deg (STC) off
+    assert_closed_loops(&legs, &obstacles, 0.5);
 }
 
 #[test]
@@ -344,7 +344,7 @@ fn the_native_loop_plans_around_the_course_obstacles() {
     // `simulate` plans the course (`route::plan_course`) and follows its legs; the
     // 1.2 m obstacle takes a via-pose: the regulator carries its states across the legs
     let mid = mid_length(&plan(&default_request()).unwrap());
-    for (obstacle, legs, degrees) in [(obstacle(mid.x, mid.y, 0.3), 1, 0.5), (obstacle(1.5, 1.0, 1.2), 2, 1.0)] {
+    for (obstacle, legs, degrees) in [(obstacle(mid.x, mid.y, 0.3), 1, 0.5), (obstacle(1.5, 1.0, 1.2), 2, 0.5)] {
         for gains in [Gains::PAPER_PIC, Gains::PAPER_STC] {
             let mut scenario = posereg::Scenario::default();
             scenario.config.set_gains(gains);

@@ -35,12 +35,14 @@ const NEAR: f64 = 0.1;
 /// accuracy at tau is set there, and STC (with the paper's k2) ends a leg from rest
 /// within 0.5 deg only with time to spare: a leg of 1.66 m from a via-pose ended 2.8 deg
 /// off in 9.1 s, 0.1 deg in 15 s. On the 40 random blocked scenarios of
-/// tests/obstacles.rs (PIC and STC), 0, 10, 20 and 40 l left 19, 14, 6 and 5 runs
-/// outside 5 mm / 0.5 deg at tau.
+/// tests/obstacles.rs (PIC and STC, before SHARP), 0, 10, 20 and 40 l left 19, 6, 6 and
+/// 5 runs outside 5 mm / 0.5 deg at tau.
 const FINAL_SETTLE: f64 = 40.0;
 /// A leg from a via-pose whose l |kappa| peaks above this is sharp: it pivots about a
 /// point within l / SHARP of the axle, which PIC and STC, steering the controlled point
-/// only, follow badly.
+/// only, follow badly. Routes with one rank last, and are refused (`UnsteadyRoute`): on
+/// the 40 random blocked scenarios, 5 refuses exactly the 5 that ended outside 5 mm /
+/// 0.5 deg at tau (3 refuses 6); on 120, 5 refuses 6 (1.5: 13).
 const SHARP: f64 = 5.0;
 /// The least clearance (m) of the robot's circle at the run's start: the path may pass
 /// an obstacle there as close as the start is, and the closed loop's start transient
@@ -54,7 +56,8 @@ const TURN: f64 = 15.0 * std::f64::consts::PI / 180.0;
 /// The search plans its legs on a grid of cubics' start angles at least this coarse
 /// (rad; a multiple of the request's phi_step, so the request's grid holds it): about a
 /// third of the candidates. The route found is planned again on the request's grid,
-/// which holds every candidate of the coarse one, so its legs are free too.
+/// which holds every candidate of the coarse one (to the rounding of phi), so its legs
+/// are free too.
 const COARSE_STEP: f64 = 30.0 * std::f64::consts::PI / 180.0;
 /// The most leg plans one search makes, its cost bound (a heading-exact plan among a few
 /// obstacles costs about 0.4 ms): on the pairs of RING_ANGLES, 60 found the routes 100
@@ -129,7 +132,7 @@ pub fn legs_among(
     let (index, obstacle) = blocker;
     let route = route.ok_or(Error::NoFreePath { index, obstacle })?;
     if route.iter().skip(1).any(|(leg, plan)| sharp(leg, plan)) {
-        return Err(Error::UnsteadyRoute { index, obstacle, shortest: MIN_LEG * request.l });
+        return Err(Error::UnsteadyRoute { index, obstacle, pivot: request.l / SHARP });
     }
     Ok(search.retimed(request, route))
 }
@@ -393,8 +396,16 @@ impl Search<'_> {
             }
             Some(legs)
         };
-        (replanned(&shared).or_else(|| replanned(&found)))
-            .unwrap_or_else(|| route.into_iter().map(|(leg, plan)| (leg.goal, plan)).collect())
+        replanned(&shared).or_else(|| replanned(&found)).unwrap_or_else(|| {
+            // as found, each leg starting when the one before arrives (tau = 0)
+            let mut t0 = request.t0;
+            let chained = |(leg, mut plan): (Request, Plan)| {
+                plan.reference.t0 = t0;
+                t0 += plan.reference.tau;
+                (leg.goal, plan)
+            };
+            route.into_iter().map(chained).collect()
+        })
     }
 }
 

@@ -48,9 +48,9 @@ pub enum Error {
     /// direct candidate.
     NoFreePath { index: usize, obstacle: Obstacle },
     /// Only free routes the controllers end off the goal were found around obstacle
-    /// `index` (which blocks the best direct candidate): each with a leg shorter than
-    /// `shortest` (m) or one that leaves a via-pose off its heading (`detour`).
-    UnsteadyRoute { index: usize, obstacle: Obstacle, shortest: f64 },
+    /// `index` (which blocks the best direct candidate): each with a leg from a via-pose
+    /// that pivots within `pivot` (m) of the axle (`detour`'s SHARP).
+    UnsteadyRoute { index: usize, obstacle: Obstacle, pivot: f64 },
     /// An obstacle whose centre or radius is not finite, or whose radius is not > 0.
     InvalidObstacle { index: usize, obstacle: Obstacle },
     /// A robot radius that is not finite or is negative (m).
@@ -166,12 +166,13 @@ impl fmt::Display for Error {
                  at least {MARGIN} m from each obstacle); move it, or the start or the goal",
                 Named(index, obstacle)
             ),
-            Error::UnsteadyRoute { index, ref obstacle, shortest } => write!(
+            Error::UnsteadyRoute { index, ref obstacle, pivot } => write!(
                 f,
-                "no steady route: {} blocks every candidate, and every free route around it has a leg under \
-                 {shortest} m or one leaving a via-pose off its heading, which the trackers end off the goal; \
-                 move it, or the start or the goal",
-                Named(index, obstacle)
+                "no steady route: {} blocks every candidate, and every free route found around it has a leg \
+                 from a via-pose that pivots within {:.0} mm of the axle, which the trackers follow badly; move \
+                 it, or the start or the goal",
+                Named(index, obstacle),
+                pivot * 1e3
             ),
             Error::InvalidObstacle { index, ref obstacle } => write!(
                 f,
