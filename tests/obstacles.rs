@@ -214,9 +214,9 @@ fn a_large_obstacle_between_start_and_goal_takes_a_via_pose() {
     for leg in &legs {
         assert!(least_slack(leg, &obstacles, PIONEER, 0.1, 4000) >= -RESOLUTION / 2.0);
     }
-    // the last leg, 1 m in 5 s from rest with its controller from rest (the disturbance
-    // not yet learnt), ends 0.42 (STC) to 0.49 deg (PIC) off: within 1 deg
-    assert_closed_loops(&legs, &obstacles, 1.0);
+    // the last leg, with its controller from rest (the disturbance not yet learnt),
+    // ends 0.014 (PIC) and 0.003 deg (STC) off
+    assert_closed_loops(&legs, &obstacles, 0.5);
 }
 
 #[test]
@@ -232,8 +232,17 @@ fn obstacles_over_the_start_or_the_goal_are_refused() {
     let e = plan_among(&request, &[obstacle(0.0, -0.5, 0.3)], PIONEER).unwrap_err();
     assert_eq!(e, Error::OverGoal { index: 0, obstacle: obstacle(0.0, -0.5, 0.3) });
     assert!(e.to_string().starts_with("obstacle 1 (0, -0.5, 0.3) is over the goal"), "{e}");
-    // a robot beside an obstacle, not on it, is planned
+    // a robot beside an obstacle, not on it, is planned at the goal; at the start only
+    // with START_GAP to spare for the start's transient
     assert!(plan_among(&request, &[obstacle(0.0, -0.6, 0.3)], PIONEER).is_ok());
+    let e = plan_among(&request, &[obstacle(3.0, 2.58, 0.3)], PIONEER).unwrap_err();
+    assert!(matches!(e, Error::NearStart { index: 0, .. }), "{e}");
+    assert_eq!(
+        e.to_string(),
+        "obstacle 1 (3, 2.58, 0.3) is 20 mm from the robot's circle at the start, under the 50 mm the start's \
+         transient needs; move the obstacle or the start"
+    );
+    assert!(plan_among(&request, &[obstacle(3.0, 2.62, 0.3)], PIONEER).is_ok());
 }
 
 #[test]
@@ -322,7 +331,7 @@ proptest! {
                 }
             }
             Err(e) => prop_assert!(
-                matches!(e, Error::OverStart { .. } | Error::OverGoal { .. } | Error::NoFreePath { .. }
+                matches!(e, Error::OverStart { .. } | Error::OverGoal { .. } | Error::NoFreePath { .. } | Error::UnsteadyRoute { .. } | Error::NearStart { .. }
                     | Error::NoAdmissibleCandidate { .. }),
                 "{e}"
             ),
@@ -335,7 +344,7 @@ fn the_native_loop_plans_around_the_course_obstacles() {
     // `simulate` plans the course (`route::plan_course`) and follows its legs; the
     // 1.2 m obstacle takes a via-pose: the regulator carries its states across the legs
     let mid = mid_length(&plan(&default_request()).unwrap());
-    for (obstacle, legs, degrees) in [(obstacle(mid.x, mid.y, 0.3), 1, 0.5), (obstacle(1.5, 1.0, 1.2), 2, 1.0)] {
+    for (obstacle, legs, degrees) in [(obstacle(mid.x, mid.y, 0.3), 1, 0.5), (obstacle(1.5, 1.0, 1.2), 2, 0.5)] {
         for gains in [Gains::PAPER_PIC, Gains::PAPER_STC] {
             let mut scenario = posereg::Scenario::default();
             scenario.config.set_gains(gains);
@@ -375,5 +384,162 @@ fn with_tau_0_the_legs_arrive_as_early_as_they_can_one_after_the_other() {
             before.tau,
             after.t0
         );
+    }
+}
+
+#[test]
+fn obstacles_given_to_the_stabiliser_are_refused() {
+    // controller 4 steers straight to the goal with no path to keep clear of them
+    let mut config = Config { controller: posereg::ControllerKind::Stabiliser, ..Config::default() };
+    config.course.obstacles = vec![obstacle(1.5, 1.0, 0.3)];
+    config.course.robot_radius = PIONEER;
+    let e = posereg::start(&config, PAPER_START, 0.0).unwrap_err();
+    assert!(e.to_string().starts_with("obstacles need a controller that follows a plan"), "{e}");
+    config.course.obstacles.clear();
+    assert!(posereg::start(&config, PAPER_START, 0.0).is_ok(), "without them it runs");
+}
+
+/// A seeded uniform generator (splitmix64) for the fixed random scenarios.
+struct Seeded(u64);
+
+impl Seeded {
+    fn uniform(&mut self, low: f64, high: f64) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        low + (high - low) * ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The first `count` random scenarios (start 1 to 5 m from the goal (0, 0, theta_f), 1 to
+/// 4 obstacles of 0.05 to 0.5 m about the straight line, none over the start or the goal,
+/// robot PIONEER, tau 30 s) whose every direct candidate is blocked: via-poses are needed.
+fn blocked_scenarios(count: usize) -> Vec<posereg::Scenario> {
+    let mut random = Seeded(18);
+    let mut found = Vec::new();
+    while found.len() < count {
+        let (distance, bearing) = (random.uniform(1.0, 5.0), random.uniform(-PI, PI));
+        let start = Pose::new(distance * bearing.cos(), distance * bearing.sin(), random.uniform(-PI, PI));
+        let mut scenario = posereg::Scenario { start, ..Default::default() };
+        scenario.config.goal = Pose::new(0.0, 0.0, random.uniform(-PI, PI));
+        let (a, b) = (start.position(), Vec2::ZERO);
+        let across = Vec2::new(a.y - b.y, b.x - a.x) * (1.0 / distance);
+        let n = 1 + (random.uniform(0.0, 4.0) as usize).min(3);
+        let obstacles: Vec<Obstacle> = (0..n)
+            .map(|_| {
+                let c = a + (b - a) * random.uniform(0.15, 0.85) + across * random.uniform(-0.8, 0.8);
+                obstacle(c.x, c.y, random.uniform(0.05, 0.5))
+            })
+            .collect();
+        let over = |p: Vec2| clearance(p, &obstacles, PIONEER) <= 0.0;
+        if over(a) || over(b) {
+            continue;
+        }
+        let request = scenario.config.request(start, 0.0);
+        let among = Surroundings { obstacles: &obstacles, robot_radius: PIONEER };
+        if !matches!(plan_clear_of(&request, &among), Err(Error::Blocked { .. })) {
+            continue;
+        }
+        scenario.config.course.obstacles = obstacles;
+        scenario.config.course.robot_radius = PIONEER;
+        found.push(scenario);
+    }
+    found
+}
+
+/// How many random blocked scenarios the closed-loop test runs.
+const SCENARIOS: usize = 40;
+
+#[test]
+fn random_blocked_scenarios_reach_the_goal_clear_of_the_obstacles() {
+    // 40 seeded scenarios that need via-poses, PIC and STC with d = (0.1, -0.1): each
+    // reaches the goal within 5 mm and 0.5 deg at tau with the robot's circle never
+    // touching an obstacle, or is refused with an error naming an obstacle
+    let (mut worst_axle, mut worst_heading, mut least, mut refused, mut legs) = (0.0f64, 0.0f64, f64::INFINITY, 0, 0);
+    let mut failures = Vec::new();
+    for (k, scenario) in blocked_scenarios(SCENARIOS).into_iter().enumerate() {
+        for gains in [Gains::PAPER_PIC, Gains::PAPER_STC] {
+            let mut scenario = scenario.clone();
+            scenario.config.set_gains(gains);
+            let obstacles = scenario.config.course.obstacles.clone();
+            let outcome = match posereg::simulate(&scenario) {
+                Ok(outcome) => outcome,
+                Err(e) => {
+                    let named = e.to_string().contains("obstacle ");
+                    if !named {
+                        failures.push(format!("{k} {:?}: refused without naming an obstacle: {e}", gains.kind()));
+                    }
+                    refused += 1;
+                    println!("{k} {:?} refused: {e}", gains.kind());
+                    continue;
+                }
+            };
+            legs = legs.max(1 + outcome.later_legs.len());
+            let clear = outcome.trajectory.iter().map(|r| clearance(r.pose.position(), &obstacles, PIONEER));
+            let clear = clear.fold(f64::INFINITY, f64::min);
+            let at_tau = outcome.summary.at_tau;
+            let heading = at_tau.heading.to_degrees().abs();
+            (worst_axle, worst_heading, least) =
+                (worst_axle.max(at_tau.axle), worst_heading.max(heading), least.min(clear));
+            if !(at_tau.axle < 5e-3 && heading < 0.5 && clear >= 0.0) {
+                let ends = [scenario.start.position(), Vec2::ZERO].map(|p| clearance(p, &obstacles, PIONEER));
+                failures.push(format!(
+                    "{k} {:?}, {} legs: at tau {:.2e} m, {heading:.3} deg, least clearance {clear:.4} m (start {:.3}, \
+                     goal {:.3})",
+                    gains.kind(),
+                    1 + outcome.later_legs.len(),
+                    at_tau.axle,
+                    ends[0],
+                    ends[1]
+                ));
+            }
+        }
+    }
+    println!(
+        "worst at tau {worst_axle:.2e} m, {worst_heading:.4} deg; least clearance {least:.4} m; refused {refused} of \
+         {}; up to {legs} legs",
+        2 * SCENARIOS
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn a_goal_changed_mid_run_keeps_clear_of_an_obstacle_on_its_way() {
+    // the goal changed at 10 s to (2, -1, 0 deg), arriving at 30 s; an obstacle of
+    // 0.15 m where the new path without it runs farthest from the first plan (which
+    // keeps clear of it by more than the margin): the new path goes around it
+    use posereg::runtime::sim::GoalChange;
+    let change = GoalChange { t: 10.0, goal: Pose::new(2.0, -1.0, 0.0), tau: 30.0 };
+    let scenario = |gains, obstacles: Vec<Obstacle>| {
+        let mut s = posereg::Scenario { goal_changes: vec![change], ..Default::default() };
+        s.config.set_gains(gains);
+        s.config.course.obstacles = obstacles;
+        s.config.course.robot_radius = PIONEER;
+        s
+    };
+    for gains in [Gains::PAPER_PIC, Gains::PAPER_STC] {
+        let free = posereg::simulate(&scenario(gains, Vec::new())).unwrap();
+        let first = free.plan.as_ref().unwrap();
+        let off_first = |p: Vec2| least_clearance(first, &[obstacle(p.x, p.y, 0.15)], PIONEER);
+        let after = free.trajectory.iter().filter(|r| r.t > 12.0 && r.t < 28.0).map(|r| r.pose.position());
+        let at = after.max_by(|a, b| off_first(*a).total_cmp(&off_first(*b))).unwrap();
+        let on = obstacle(at.x, at.y, 0.15);
+        assert!(off_first(at) > MARGIN, "the first plan passes it");
+        let outcome = posereg::simulate(&scenario(gains, vec![on])).unwrap();
+        assert!(outcome.replans.len() == 1 && outcome.replans[0].path.is_some(), "{:?}", outcome.replans);
+        let least = outcome.trajectory.iter().map(|r| clearance(r.pose.position(), &[on], PIONEER));
+        let least = least.fold(f64::INFINITY, f64::min);
+        let at_tau = outcome.summary.at_tau;
+        println!(
+            "{:?}: least clearance {least:.4} m, at tau {:.2e} m and {:.4} deg",
+            gains.kind(),
+            at_tau.axle,
+            at_tau.heading.to_degrees()
+        );
+        assert!(least > 0.0 && at_tau.axle < 5e-3 && at_tau.heading.to_degrees().abs() < 0.5);
+        // the new goal over an obstacle is refused, naming it
+        let e = posereg::simulate(&scenario(gains, vec![obstacle(2.0, -0.9, 0.2)])).unwrap_err().to_string();
+        assert!(e.starts_with("the goal change at t = 10 s: obstacle 1 (2, -0.9, 0.2) is over the goal"), "{e}");
     }
 }

@@ -38,11 +38,19 @@ pub enum Error {
     Blocked { index: usize, obstacle: Obstacle },
     /// The robot's circle at the start pose overlaps obstacle `index`.
     OverStart { index: usize, obstacle: Obstacle },
+    /// The robot's circle at the run's start is within `least` (m) of obstacle `index`,
+    /// at `clearance` (m): the start transient would swing it into the obstacle
+    /// (`detour::START_GAP`).
+    NearStart { index: usize, obstacle: Obstacle, clearance: f64, least: f64 },
     /// The robot's circle at the goal pose overlaps obstacle `index`.
     OverGoal { index: usize, obstacle: Obstacle },
     /// Neither a direct path nor any via-pose tried is free; `index` blocks the best
     /// direct candidate.
     NoFreePath { index: usize, obstacle: Obstacle },
+    /// Only free routes the controllers end off the goal were found around obstacle
+    /// `index` (which blocks the best direct candidate): each with a leg from a via-pose
+    /// that pivots within `pivot` (m) of the axle (`detour`'s SHARP).
+    UnsteadyRoute { index: usize, obstacle: Obstacle, pivot: f64 },
     /// An obstacle whose centre or radius is not finite, or whose radius is not > 0.
     InvalidObstacle { index: usize, obstacle: Obstacle },
     /// A robot radius that is not finite or is negative (m).
@@ -139,6 +147,14 @@ impl fmt::Display for Error {
                 "{} is over the start: the robot's circle there overlaps it; move the obstacle or the start",
                 Named(index, obstacle)
             ),
+            Error::NearStart { index, ref obstacle, clearance, least } => write!(
+                f,
+                "{} is {:.0} mm from the robot's circle at the start, under the {:.0} mm the start's transient \
+                 needs; move the obstacle or the start",
+                Named(index, obstacle),
+                clearance * 1e3,
+                least * 1e3
+            ),
             Error::OverGoal { index, ref obstacle } => write!(
                 f,
                 "{} is over the goal: the robot's circle there overlaps it; move the obstacle or the goal",
@@ -149,6 +165,14 @@ impl fmt::Display for Error {
                 "no free path: {} blocks every candidate and every via-pose tried (the robot's circle must keep \
                  at least {MARGIN} m from each obstacle); move it, or the start or the goal",
                 Named(index, obstacle)
+            ),
+            Error::UnsteadyRoute { index, ref obstacle, pivot } => write!(
+                f,
+                "no steady route: {} blocks every candidate, and every free route found around it has a leg \
+                 from a via-pose that pivots within {:.0} mm of the axle, which the trackers follow badly; move \
+                 it, or the start or the goal",
+                Named(index, obstacle),
+                pivot * 1e3
             ),
             Error::InvalidObstacle { index, ref obstacle } => write!(
                 f,
