@@ -20,6 +20,22 @@ use std::f64::consts::{PI, TAU};
 /// About the Pioneer 3-DX's half width.
 const PIONEER: f64 = 0.26;
 
+/// The least clearance of a closed-loop run's axle positions to `obstacles`.
+fn least_along(outcome: &posereg::Outcome, obstacles: &[Obstacle]) -> f64 {
+    let clear = outcome.trajectory.iter().map(|r| clearance(r.pose.position(), obstacles, PIONEER));
+    clear.fold(f64::INFINITY, f64::min)
+}
+
+/// Prints a closed-loop run's least clearance and errors at tau, and asserts the targets:
+/// clear of `obstacles`, within 5 mm and 0.5 deg at tau.
+fn assert_clear_and_on_goal(label: &str, outcome: &posereg::Outcome, obstacles: &[Obstacle]) {
+    let least = least_along(outcome, obstacles);
+    let at_tau = &outcome.summary.at_tau;
+    let heading = at_tau.heading.to_degrees();
+    println!("{label}: least clearance {least:.4} m, at tau {:.2e} m and {heading:.4} deg", at_tau.axle);
+    assert!(least > 0.0 && at_tau.axle < 5e-3 && heading.abs() < 0.5, "{label}");
+}
+
 fn obstacle(x: f64, y: f64, radius: f64) -> Obstacle {
     Obstacle { centre: Vec2::new(x, y), radius }
 }
@@ -344,7 +360,7 @@ fn the_native_loop_plans_around_the_course_obstacles() {
     // `simulate` plans the course (`route::plan_course`) and follows its legs; the
     // 1.2 m obstacle takes a via-pose: the regulator carries its states across the legs
     let mid = mid_length(&plan(&default_request()).unwrap());
-    for (obstacle, legs, degrees) in [(obstacle(mid.x, mid.y, 0.3), 1, 0.5), (obstacle(1.5, 1.0, 1.2), 2, 0.5)] {
+    for (obstacle, legs) in [(obstacle(mid.x, mid.y, 0.3), 1), (obstacle(1.5, 1.0, 1.2), 2)] {
         for gains in [Gains::PAPER_PIC, Gains::PAPER_STC] {
             let mut scenario = posereg::Scenario::default();
             scenario.config.set_gains(gains);
@@ -352,16 +368,7 @@ fn the_native_loop_plans_around_the_course_obstacles() {
             scenario.config.course.robot_radius = PIONEER;
             let outcome = posereg::simulate(&scenario).unwrap();
             assert_eq!(1 + outcome.later_legs.len(), legs);
-            let least = outcome.trajectory.iter().map(|r| clearance(r.pose.position(), &[obstacle], PIONEER));
-            let least = least.fold(f64::INFINITY, f64::min);
-            let at_tau = outcome.summary.at_tau;
-            println!(
-                "{:?}, {legs} legs: least clearance {least:.4} m, at tau {:.2e} m and {:.4} deg",
-                gains.kind(),
-                at_tau.axle,
-                at_tau.heading.to_degrees()
-            );
-            assert!(least > 0.0 && at_tau.axle < 5e-3 && at_tau.heading.to_degrees().abs() < degrees);
+            assert_clear_and_on_goal(&format!("{:?}, {legs} legs", gains.kind()), &outcome, &[obstacle]);
         }
     }
 }
@@ -476,8 +483,7 @@ fn random_blocked_scenarios_reach_the_goal_clear_of_the_obstacles() {
                 }
             };
             legs = legs.max(1 + outcome.later_legs.len());
-            let clear = outcome.trajectory.iter().map(|r| clearance(r.pose.position(), &obstacles, PIONEER));
-            let clear = clear.fold(f64::INFINITY, f64::min);
+            let clear = least_along(&outcome, &obstacles);
             let at_tau = outcome.summary.at_tau;
             let heading = at_tau.heading.to_degrees().abs();
             (worst_axle, worst_heading, least) =
@@ -528,16 +534,7 @@ fn a_goal_changed_mid_run_keeps_clear_of_an_obstacle_on_its_way() {
         assert!(off_first(at) > MARGIN, "the first plan passes it");
         let outcome = posereg::simulate(&scenario(gains, vec![on])).unwrap();
         assert!(outcome.replans.len() == 1 && outcome.replans[0].path.is_some(), "{:?}", outcome.replans);
-        let least = outcome.trajectory.iter().map(|r| clearance(r.pose.position(), &[on], PIONEER));
-        let least = least.fold(f64::INFINITY, f64::min);
-        let at_tau = outcome.summary.at_tau;
-        println!(
-            "{:?}: least clearance {least:.4} m, at tau {:.2e} m and {:.4} deg",
-            gains.kind(),
-            at_tau.axle,
-            at_tau.heading.to_degrees()
-        );
-        assert!(least > 0.0 && at_tau.axle < 5e-3 && at_tau.heading.to_degrees().abs() < 0.5);
+        assert_clear_and_on_goal(&format!("{:?}", gains.kind()), &outcome, &[on]);
         // the new goal over an obstacle is refused, naming it
         let e = posereg::simulate(&scenario(gains, vec![obstacle(2.0, -0.9, 0.2)])).unwrap_err().to_string();
         assert!(e.starts_with("the goal change at t = 10 s: obstacle 1 (2, -0.9, 0.2) is over the goal"), "{e}");

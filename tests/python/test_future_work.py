@@ -116,35 +116,31 @@ def test_clearance_is_at_the_estimated_pose():
     assert min(r[CLEARANCE] for r in loop.rows) > 0 and 0 < max(gaps) < 0.01
 
 
-@pytest.mark.parametrize("count", [1, 2])
-@pytest.mark.parametrize("name", CONTROLLERS)
-def test_obstacles_on_the_plan_are_kept_clear_of_and_the_goal_reached(name, count):
-    obstacles = on_plan(CONTROLLERS[name], count)
+def reaches_the_goal_clear_of(name, obstacles, label):
+    """Runs the course through the FMUs: the robot's circle clear of `obstacles`, within
+    5 mm and 0.5 deg at tau, the native run's final pose to the bit."""
     run = course(CONTROLLERS[name], obstacles)
     loop = observed(run)
     least = least_clearance(loop, obstacles)
     position, heading = pose_errors(at(loop, TAU), 0.0, 0.0, 0.0)
-    print(f"{name}, {count} obstacle(s) {text(obstacles)}: least clearance {least:.4f} m; at tau "
-          f"{position:.2e} m, {heading:.4f} deg")
+    print(f"{name}, {label} {text(obstacles)}: least clearance {least:.4f} m; at tau {position:.2e} m, "
+          f"{heading:.4f} deg")
     assert least > 0
     assert position < 0.005 and heading < 0.5
     bitwise(run, loop)
 
 
+@pytest.mark.parametrize("count", [1, 2])
+@pytest.mark.parametrize("name", CONTROLLERS)
+def test_obstacles_on_the_plan_are_kept_clear_of_and_the_goal_reached(name, count):
+    reaches_the_goal_clear_of(name, on_plan(CONTROLLERS[name], count), f"{count} obstacle(s)")
+
+
 @pytest.mark.parametrize("name", CONTROLLERS)
 def test_a_large_obstacle_between_start_and_goal_takes_a_via_pose(name):
     """Beyond the targets: no direct candidate is free, the robot stops on a via-pose
-    (two legs; tests/obstacles.rs has the plan), the last leg's start from rest costs
-    heading: within 1 deg there."""
-    obstacles = [(1.5, 1.0, 1.2)]
-    run = course(CONTROLLERS[name], obstacles)
-    loop = observed(run)
-    least = least_clearance(loop, obstacles)
-    position, heading = pose_errors(at(loop, TAU), 0.0, 0.0, 0.0)
-    print(f"{name}, via-pose around {text(obstacles)}: least clearance {least:.4f} m; at tau {position:.2e} m, "
-          f"{heading:.4f} deg")
-    assert least > 0 and position < 0.005 and heading < 1
-    bitwise(run, loop)
+    (two legs; tests/obstacles.rs has the plan) and still meets them."""
+    reaches_the_goal_clear_of(name, [(1.5, 1.0, 1.2)], "via-pose around")
 
 
 @pytest.mark.parametrize("name", CONTROLLERS)
