@@ -9,6 +9,7 @@ use posereg::planning::candidate::Verdict;
 use posereg::runtime::sim::GoalChange;
 use posereg::{simulate, Candidate, Enumeration, Outcome, Plan, Pose, Push, Scenario, Vec2};
 use serde_json::{json, Value};
+use std::io::Write;
 use std::process::ExitCode;
 
 /// A descriptor table and where its struct lives in the scenario.
@@ -292,8 +293,16 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match execute(&args) {
         Ok(value) => {
-            println!("{}", serde_json::to_string_pretty(&value).expect("JSON values serialize"));
-            ExitCode::SUCCESS
+            let text = serde_json::to_string_pretty(&value).expect("JSON values serialize");
+            match writeln!(std::io::stdout().lock(), "{text}") {
+                Ok(()) => ExitCode::SUCCESS,
+                // a reader that stopped early (`| head`) wanted no more
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("posereg: cannot write the output: {e}");
+                    ExitCode::FAILURE
+                }
+            }
         }
         Err(e) => {
             eprintln!("posereg: {e}");
