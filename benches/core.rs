@@ -1,6 +1,6 @@
 //! Speed targets of the core: planning <= 50 us (with the shaped time law's profile of each
 //! candidate <= 1 ms), a warm replan <= 200 us, controller step <= 200 ns, a 30 s closed
-//! loop at 10 ms <= 2 ms; planning among 5 obstacles <= 5 ms; and the bounded work of the
+//! loop at 10 ms <= 2 ms; planning among 5 obstacles, and a goal change among them, <= 5 ms; and the bounded work of the
 //! worst admitted calls (<= 50 ms): the finest planning grid with the limits check, a huge
 //! plant step under a fast sinusoid; and the pose estimator's step with a late sample to
 //! replay.
@@ -18,7 +18,7 @@ use posereg::robot::plant::{Disturbance, Motion};
 use posereg::robot::virtual_point::VirtualPoint;
 use posereg::{
     plan, simulate, Command, Config, Controller, Direction, DirectionMode, Estimator, EstimatorSpec, Gains,
-    PlannerKind, Pose, Scenario, Target, TimeLaw, Unicycle, Vec2, PAPER_START,
+    PlannerKind, Pose, Regulator, Scenario, Target, TimeLaw, Unicycle, Vec2, PAPER_START,
 };
 use std::hint::black_box;
 
@@ -58,6 +58,24 @@ fn obstacles(c: &mut Criterion) {
     assert!(plan_among(&request, &ring, 0.26).is_err(), "walled in");
     c.bench_function("plan among 16 obstacles: walled in, no free path", |b| {
         b.iter(|| plan_among(black_box(&request), black_box(&ring), 0.26).unwrap_err())
+    });
+    // what one step does at a goal change: at 10 s of the default run, to (2, -1, 0 deg)
+    // at 30 s, continuing the motion; an obstacle at the middle of the path it takes
+    // without obstacles and four more about it, 0.6 m off
+    let mut config = Config::default();
+    let (regulator, _) = Regulator::start(&config, PAPER_START, 0.0).unwrap();
+    let run = simulate(&Scenario { config: config.clone(), ..Scenario::default() }).unwrap();
+    let pose = run.trajectory.iter().find(|r| r.t >= 10.0).unwrap().pose;
+    config.goal = Pose::new(2.0, -1.0, 0.0);
+    let unobstructed = regulator.clone().retarget(&config, 10.0, &pose).unwrap().expect("a new path");
+    let mid = unobstructed.reference.curve.point(0.5) + unobstructed.reference.goal;
+    let offsets = [(0.0, 0.0), (0.6, 0.0), (-0.6, 0.0), (0.0, 0.6), (0.0, -0.6)];
+    config.course.obstacles = offsets.iter().map(|(dx, dy)| at(mid.x + dx, mid.y + dy)).collect();
+    config.course.robot_radius = 0.26;
+    let new = regulator.clone().retarget(&config, 10.0, &pose).unwrap().expect("a new path");
+    assert_ne!(new.chosen.spec, unobstructed.chosen.spec, "the obstacles change the new path");
+    c.bench_function("goal change among 5 obstacles: a continuing plan, mid-run", |b| {
+        b.iter(|| regulator.clone().retarget(black_box(&config), 10.0, black_box(&pose)).unwrap())
     });
 }
 
