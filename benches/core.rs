@@ -6,6 +6,7 @@
 //! replay.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use posereg::control::identification::Turning;
 use posereg::control::sample::Sample;
 use posereg::planning::course::Obstacle;
 use posereg::planning::detour::plan_among;
@@ -184,7 +185,7 @@ fn estimator_step(c: &mut Criterion) {
     let measured = |n: usize, p: Pose| Pose::new(p.x + 1e-3 * (n % 7) as f64, p.y - 1e-3 * (n % 5) as f64, p.theta);
     for n in 0..100 {
         estimator.observe(n as f64 * h, measured(n, pose));
-        estimator.predict(w, h);
+        estimator.predict(w, h, Turning::UNICYCLE);
         pose = posereg::robot::plant::arc(pose, w.v, w.omega, h, Vec2::ZERO);
     }
     let sample = measured(100, pose);
@@ -193,7 +194,7 @@ fn estimator_step(c: &mut Criterion) {
             || estimator.clone(),
             |e| {
                 e.observe(1.0, black_box(sample));
-                e.predict(black_box(w), h);
+                e.predict(black_box(w), h, Turning::UNICYCLE);
             },
             criterion::BatchSize::SmallInput,
         )

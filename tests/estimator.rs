@@ -3,6 +3,7 @@
 //! (robot::sensor) delivers it, read and committed as the PoseSensor FMU does.
 
 use posereg::control::estimator::MAX_STEPS;
+use posereg::control::identification::Turning;
 use posereg::numerics::geometry::wrap;
 use posereg::robot::actuators::Actuators;
 use posereg::robot::plant::{arc, Disturbance, Motion};
@@ -90,7 +91,7 @@ impl Setup {
             rows.push(Row { t, truth: motion.pose, measured, sample: reading.sample, estimate, d, command });
             sampler.commit(&self.sensor, t, motion.pose, reading);
             motion = self.plant.step(motion, t, H, command, Vec2::ZERO);
-            estimator.predict(command, H);
+            estimator.predict(command, H, Turning::UNICYCLE);
         }
         (rows, estimator)
     }
@@ -147,7 +148,7 @@ proptest! {
             let e = estimator.estimate();
             prop_assert_eq!((e.x.to_bits(), e.y.to_bits(), e.theta.to_bits()), (x.to_bits(), y.to_bits(), theta.to_bits()));
             prop_assert_eq!(estimator.disturbance(), (0.0, 0.0));
-            estimator.predict(Command { v, omega: v }, h);
+            estimator.predict(Command { v, omega: v }, h, Turning::UNICYCLE);
         }
         estimator.observe(0.0, PAPER_START);
         prop_assert_eq!(estimator, fresh);
@@ -164,7 +165,7 @@ proptest! {
             let (e, d) = (estimator.estimate(), estimator.disturbance());
             prop_assert!(e.x.is_finite() && e.y.is_finite() && e.theta.is_finite() && d.0.is_finite() && d.1.is_finite(),
                 "{:?} {:?}", e, d);
-            estimator.predict(Command { v, omega: -v }, h);
+            estimator.predict(Command { v, omega: -v }, h, Turning::UNICYCLE);
         }
     }
 }
@@ -328,7 +329,7 @@ fn observing_again_at_a_point_replaces_the_observation() {
     let spec = spec_of(&noisy(1));
     let mut estimator = Estimator::new(spec, 0.0, PAPER_START);
     for n in 0..20 {
-        estimator.predict(Command { v: 0.1, omega: 0.0 }, H);
+        estimator.predict(Command { v: 0.1, omega: 0.0 }, H, Turning::UNICYCLE);
         let t = (n + 1) as f64 * H;
         let mut again = estimator.clone();
         estimator.observe(t, Pose::new(3.0 + 0.1 * t, 2.0, 3.0));
@@ -347,7 +348,7 @@ fn the_history_stays_bounded() {
     for n in 0..5000 {
         let t = n as f64 * 1e-4;
         estimator.observe(t, Pose::new(t * 0.1, 0.0, 0.0));
-        estimator.predict(Command { v: 0.1, omega: 0.0 }, 1e-4);
+        estimator.predict(Command { v: 0.1, omega: 0.0 }, 1e-4, Turning::UNICYCLE);
         assert!(estimator.stored() <= MAX_STEPS);
     }
     // no new sample for a long while (a robot at rest, an exact sensor): the steps
@@ -356,7 +357,7 @@ fn the_history_stays_bounded() {
     let mut estimator = Estimator::new(spec, 0.0, Pose::default());
     for n in 0..5000 {
         estimator.observe(n as f64 * H, Pose::default());
-        estimator.predict(Command::default(), H);
+        estimator.predict(Command::default(), H, Turning::UNICYCLE);
         assert!(estimator.stored() <= 27, "{} at step {n}", estimator.stored());
     }
 }

@@ -8,7 +8,8 @@
 //! propagated exactly over a step with the command held (the plant's arc), the
 //! covariance through the arc's Jacobian, and updated by a pose measurement.
 
-use crate::numerics::geometry::{wrap, Pose, Vec2};
+use crate::control::identification::Turning;
+use crate::numerics::geometry::{frame, wrap, Pose, Vec2};
 use crate::numerics::math;
 use crate::numerics::matrix::{congruence, diagonal, identity, inverse3, product, sum, transpose, Matrix};
 use crate::robot::command::Command;
@@ -96,11 +97,14 @@ impl State {
         (self.mean[3], self.mean[4])
     }
 
-    /// Over `h` seconds with command `w` held: the exact arc (the pose kept where it
+    /// Over `h` seconds with command `w` held on the vehicle `turning`: the exact arc of
+    /// the point it turns about, at turn rate gain omega + d2 (the pose kept where it
     /// would overflow).
-    pub fn propagate(&mut self, w: Command, h: f64) {
+    pub fn propagate(&mut self, w: Command, h: f64, turning: Turning) {
         let [_, _, _, d1, d2] = self.mean;
-        let pose = arc(self.pose(), w.v + d1, w.omega + d2, h, Vec2::ZERO);
+        let Turning { offset, gain } = turning;
+        let pivot = arc(self.pose().moved_back(offset), w.v + d1, gain * w.omega + d2, h, Vec2::ZERO);
+        let pose = pivot.moved_back(-offset);
         if pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite() {
             self.mean = [pose.x, pose.y, pose.theta, d1, d2];
         }
@@ -126,15 +130,15 @@ impl Belief {
         Belief { state, covariance: conditioned(covariance), doubted: false }
     }
 
-    /// Over `h` seconds with command `w` held: the mean's arc, the covariance through
-    /// its Jacobian plus the process noise.
-    pub fn propagate(&mut self, w: Command, h: f64) {
+    /// Over `h` seconds with command `w` held on the vehicle `turning`: the mean's arc,
+    /// the covariance through its Jacobian plus the process noise.
+    pub fn propagate(&mut self, w: Command, h: f64, turning: Turning) {
         let [_, _, theta, d1, d2] = self.state.mean;
-        let (v, omega) = (w.v + d1, w.omega + d2);
-        let f = jacobian(theta, v, omega, h);
+        let (v, omega) = (w.v + d1, turning.gain * w.omega + d2);
+        let f = transition(theta, v, omega, h, turning.offset);
         let noise = diagonal(process_noise(v, omega).map(|q| q * h));
         self.covariance = conditioned(sum(&congruence(&f, &self.covariance), &noise));
-        self.state.propagate(w, h);
+        self.state.propagate(w, h, turning);
     }
 
     /// Updates by pose `z` measured with variances `r`, the heading's innovation wrapped
@@ -224,6 +228,27 @@ fn jacobian(theta: f64, v: f64, omega: f64, h: f64) -> Matrix<N, N> {
     f
 }
 
+/// The step's Jacobian with respect to the state for a reported point `offset` ahead of
+/// the turning point: moved back to it, the arc (`jacobian`), moved ahead again.
+fn transition(theta: f64, v: f64, omega: f64, h: f64, offset: f64) -> Matrix<N, N> {
+    match offset {
+        0.0 => jacobian(theta, v, omega, h),
+        c => {
+            let arc = product(&jacobian(theta, v, omega, h), &offset_jacobian(-c, theta));
+            product(&offset_jacobian(c, theta + omega * h), &arc)
+        }
+    }
+}
+
+/// The Jacobian of the pose moved c ahead along its heading theta, (x, y) + c u(theta),
+/// with respect to the state: the turning point's arc is taken between two of them.
+fn offset_jacobian(c: f64, theta: f64) -> Matrix<N, N> {
+    let n = frame(theta).1;
+    let mut f = identity::<N>();
+    (f[0][2], f[1][2]) = (c * n.x, c * n.y);
+    f
+}
+
 /// Symmetric, its variances within [VARIANCE_FLOOR, VARIANCE_CAP] and its correlations
 /// within +-1, NaN as 0 correlation or the floor: the guard that keeps rounding from
 /// making it indefinite, and anything from making it not finite.
@@ -253,12 +278,13 @@ mod tests {
         let mean = [0.3, -0.2, 0.7, 0.1, -0.1];
         let w = Command { v: 0.4, omega: 0.9 };
         let h = 0.3;
-        for omega in [0.9, 1e-7] {
+        let skid = Turning { offset: 0.175, gain: 0.3 };
+        for (omega, turning) in [(0.9, Turning::UNICYCLE), (1e-7, Turning::UNICYCLE), (0.9, skid)] {
             let w = Command { omega, ..w };
-            let f = jacobian(mean[2], w.v + mean[3], w.omega + mean[4], h);
+            let f = transition(mean[2], w.v + mean[3], turning.gain * w.omega + mean[4], h, turning.offset);
             let step = |mean: [f64; N]| {
                 let mut state = State { time: 0.0, mean };
-                state.propagate(w, h);
+                state.propagate(w, h, turning);
                 state.mean
             };
             for j in 0..N {
@@ -278,7 +304,7 @@ mod tests {
     #[test]
     fn an_exact_measurement_snaps_the_pose() {
         let mut b = Belief::new(0.0, Pose::new(1.0, 2.0, 0.5), [1e-4; 3]);
-        b.propagate(Command { v: 0.5, omega: 0.2 }, 0.1);
+        b.propagate(Command { v: 0.5, omega: 0.2 }, 0.1, Turning::UNICYCLE);
         let z = Pose::new(1.04, 2.03, 0.52);
         assert!(b.update(z, [VARIANCE_FLOOR; 3]));
         let p = b.state.pose();
@@ -304,13 +330,13 @@ mod tests {
         let r = [1e-4, 1e-4, 3e-4];
         let mut b = Belief::new(0.0, Pose::default(), r);
         for _ in 0..200 {
-            b.propagate(Command::default(), 0.1);
+            b.propagate(Command::default(), 0.1, Turning::UNICYCLE);
             assert!(b.update(Pose::default(), r));
         }
         // moved 4.5 cm (about 4.5 sigma: admitted, suspect): the second one follows
         let moved = Pose::new(0.045, 0.0, 0.0);
         for _ in 0..2 {
-            b.propagate(Command::default(), 0.1);
+            b.propagate(Command::default(), 0.1, Turning::UNICYCLE);
             assert!(b.update(moved, r));
         }
         assert!(b.state.mean[0] > 0.02, "{}", b.state.mean[0]);

@@ -21,6 +21,7 @@
 //! regulator; the step: `predict(command, h)`.
 
 use crate::control::ekf::{Belief, State, VARIANCE_FLOOR};
+use crate::control::identification::Turning;
 use crate::numerics::geometry::Pose;
 use crate::robot::command::Command;
 use crate::robot::sensor::{due_sample, not_after};
@@ -77,12 +78,14 @@ pub const MAX_STEPS: usize = 1024;
 /// robot or the sensor, not an outlier).
 const REFUSALS_BEFORE_RESET: u32 = 2;
 
-/// A step the estimate was carried over: `h` seconds of `command` from `time`.
+/// A step the estimate was carried over: `h` seconds of `command` from `time`, on the
+/// vehicle as identified then.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 struct Step {
     time: f64,
     h: f64,
     command: Command,
+    turning: Turning,
 }
 
 /// What an observation changes.
@@ -187,13 +190,14 @@ impl Estimator {
         }
     }
 
-    /// Carries the estimate over a step of `h` seconds with `command` held, committing
-    /// the observation. A non-finite command counts as 0; a step that is not positive and
-    /// finite is not taken.
+    /// Carries the estimate over a step of `h` seconds with `command` held on the vehicle
+    /// `turning` (as identified: `Regulator::turning`; `Turning::UNICYCLE` the paper's
+    /// robot), committing the observation. A non-finite command counts as 0; a step that
+    /// is not positive and finite is not taken.
     #[inline]
-    pub fn predict(&mut self, command: Command, h: f64) {
+    pub fn predict(&mut self, command: Command, h: f64, turning: Turning) {
         if let Mode::Filter(filter) = &mut self.mode {
-            filter.predict(command, h);
+            filter.predict(command, h, turning);
         }
     }
 
@@ -233,7 +237,7 @@ impl Filter {
         // no sample to come measures before the instant of this one: the anchor moves there
         let mut core = self.core;
         for step in self.steps.range(..i) {
-            core.anchor.propagate(step.command, step.h);
+            core.anchor.propagate(step.command, step.h, step.turning);
         }
         if new {
             (core.sample, core.value) = (sample, z);
@@ -247,14 +251,14 @@ impl Filter {
                 core.refused += 1;
             }
             core.current = self.steps.range(i..).fold(core.anchor.state, |mut state, step| {
-                state.propagate(step.command, step.h);
+                state.propagate(step.command, step.h, step.turning);
                 state
             });
         }
         self.observed = Some((core, i));
     }
 
-    fn predict(&mut self, command: Command, h: f64) {
+    fn predict(&mut self, command: Command, h: f64, turning: Turning) {
         if let Some((core, folded)) = self.observed.take() {
             self.core = core;
             self.steps.drain(..folded);
@@ -264,12 +268,12 @@ impl Filter {
         }
         let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
         let command = Command { v: finite(command.v), omega: finite(command.omega) };
-        self.steps.push_back(Step { time: self.core.current.time, h, command });
-        self.core.current.propagate(command, h);
+        self.steps.push_back(Step { time: self.core.current.time, h, command, turning });
+        self.core.current.propagate(command, h, turning);
         self.core.points += 1;
         if self.steps.len() > MAX_STEPS {
             if let Some(oldest) = self.steps.pop_front() {
-                self.core.anchor.propagate(oldest.command, oldest.h);
+                self.core.anchor.propagate(oldest.command, oldest.h, oldest.turning);
             }
         }
     }

@@ -66,6 +66,19 @@ pub enum Identification {
     On,
 }
 
+/// The vehicle as far as it is identified, as the estimator predicts it
+/// (`control::ekf`): the reported point sits `offset` m ahead of the point it turns about
+/// and it turns by `gain` times the omega sent. `UNICYCLE` (0, 1) is the paper's robot.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Turning {
+    pub offset: f64,
+    pub gain: f64,
+}
+
+impl Turning {
+    pub const UNICYCLE: Turning = Turning { offset: 0.0, gain: 1.0 };
+}
+
 /// Running sums of a weighted line fit y = a x + b (b fixed at 0 for `slope_through_0`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 struct Sums {
@@ -201,6 +214,11 @@ impl Identifier {
         let g = self.turn.slope();
         (excited && (g - 1.0).abs() > MIN_GAIN_CHANGE && self.turn.fit() >= MIN_FIT)
             .then(|| g.clamp(GAIN_RANGE.0, GAIN_RANGE.1))
+    }
+
+    /// The offset and gain used (`offset`, `gain`): the unicycle until they are significant.
+    pub fn turning(&self) -> Turning {
+        Turning { offset: self.offset(), gain: self.gain().unwrap_or(1.0) }
     }
 
     /// The fits as they stand, significant or not: (c m, g); (0, 1) before any data.

@@ -120,6 +120,19 @@ impl Pose {
     pub fn position(&self) -> Vec2 {
         Vec2::new(self.x, self.y)
     }
+
+    /// The pose moved `c` back along its heading (forward for c < 0): from the point a
+    /// vehicle reports to the point it turns about (`control::identification`); the pose
+    /// itself, to the bit, for c = 0.
+    pub fn moved_back(&self, c: f64) -> Pose {
+        match c {
+            0.0 => *self,
+            c => {
+                let u = frame(self.theta).0;
+                Pose::new(self.x - c * u.x, self.y - c * u.y, self.theta)
+            }
+        }
+    }
 }
 
 /// Motion direction s of METHOD.md section 3: which side of the axle the controlled

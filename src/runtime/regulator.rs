@@ -5,7 +5,7 @@
 
 use crate::control::controller::{Controller, ControllerKind, GainSet, Gains};
 use crate::control::estimator::EstimatorSpec;
-use crate::control::identification::{Identification, Identifier, MIN_OFFSET};
+use crate::control::identification::{Identification, Identifier, Turning, MIN_OFFSET};
 use crate::control::sample::Sample;
 use crate::numerics::geometry::{frame, wrap, Direction, Pose, Vec2};
 use crate::planning::candidate::Assessed;
@@ -426,8 +426,8 @@ impl Regulator {
             return None;
         };
         let offset = identified.filter(|_| cause == Cause::Identified).unwrap_or(self.offset);
-        let mut request = config.request(moved_back(pose, offset), t);
-        request.goal = moved_back(goal, offset);
+        let mut request = config.request(pose.moved_back(offset), t);
+        request.goal = goal.moved_back(offset);
         request.tau = arrival - t;
         request.options.direction_mode = forced(path.spec.pass);
         let Course { obstacles, robot_radius, .. } = &config.course;
@@ -473,13 +473,12 @@ impl Regulator {
             self.guide = Guide::Goal(config.goal);
             return Ok(None);
         };
-        let (last, arrival, goal) =
-            (legs.len() - 1, self.start_time + config.tau, moved_back(&config.goal, self.offset));
+        let (last, arrival, goal) = (legs.len() - 1, self.start_time + config.tau, config.goal.moved_back(self.offset));
         let running = leg_at(legs, t) == last;
         // the last leg starts at the change, or at the last waypoint
         let (start, from) = match running {
-            true => (moved_back(pose, self.offset), t),
-            false => (moved_back(&legs[last - 1].goal, self.offset), legs[last].reference.t0),
+            true => (pose.moved_back(self.offset), t),
+            false => (legs[last - 1].goal.moved_back(self.offset), legs[last].reference.t0),
         };
         let least = FINAL_WINDOW * config.tau;
         if arrival.is_nan() || arrival - from < least {
@@ -525,7 +524,7 @@ impl Regulator {
     /// tracker's own estimate, which for STC (q, integrating sign(e) at k2) is coarser
     /// than a filter's.
     pub fn track_estimated(&self, t: f64, given: &Pose, disturbance: Option<(f64, f64)>) -> Tracking {
-        let pose = &moved_back(given, self.offset);
+        let pose = &given.moved_back(self.offset);
         let axes = frame(pose.theta);
         let mut point = self.point;
         let (z, z_d, z_d_dot, (heading, turn_rate)) = match &self.guide {
@@ -686,6 +685,12 @@ impl Regulator {
         self.identifier.map_or((0.0, 1.0), |i| i.estimates())
     }
 
+    /// The vehicle as identified and used (`Identifier::turning`), which the estimator
+    /// predicts with; the unicycle with identification off.
+    pub fn turning(&self) -> Turning {
+        self.identifier.map_or(Turning::UNICYCLE, |i| i.turning())
+    }
+
     /// The point that must end on the goal position: z, or the axle centre.
     pub fn regulated_point(&self, pose: &Pose) -> Vec2 {
         match self.target {
@@ -700,17 +705,5 @@ fn forced(direction: Direction) -> DirectionMode {
     match direction {
         Direction::Forward => DirectionMode::Forward,
         Direction::Backward => DirectionMode::Backward,
-    }
-}
-
-/// `pose` moved `c` back along its heading: from the reported point to the point the
-/// vehicle turns about; `pose` itself, to the bit, for c = 0.
-fn moved_back(pose: &Pose, c: f64) -> Pose {
-    match c {
-        0.0 => *pose,
-        c => {
-            let u = frame(pose.theta).0;
-            Pose::new(pose.x - c * u.x, pose.y - c * u.y, pose.theta)
-        }
     }
 }

@@ -204,7 +204,7 @@ pub fn run(scenario: &Scenario) -> Result<Outcome, Error> {
             sampler.commit(&scenario.sensor, t, motion.pose, reading);
             motion = scenario.plant.step(motion, t, h, command, scenario.push_at(t));
             regulator.advance(&tracking, h);
-            estimator.predict(command, h);
+            estimator.predict(command, h, regulator.turning());
         }
     }
     let summary = Summary { replans: replans.len(), ..summarize(scenario, &config, &regulator, &trajectory) };

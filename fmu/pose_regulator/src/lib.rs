@@ -503,7 +503,7 @@ impl Model for PoseRegulator {
             return Err(Failure::fatal(Problem::NotPlanned));
         };
         planned.regulator.advance(tracking, h);
-        self.estimator.predict(self.out.command, h);
+        self.estimator.predict(self.out.command, h, planned.regulator.turning());
         self.steps = self.steps.saturating_add(1).min(2);
         Ok(())
     }
