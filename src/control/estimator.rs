@@ -21,7 +21,7 @@
 //! regulator; the step: `predict(command, h)`.
 
 use crate::control::ekf::{Belief, State, VARIANCE_FLOOR};
-use crate::control::identification::Turning;
+use crate::control::identification::{Displacement, Turning};
 use crate::numerics::geometry::Pose;
 use crate::robot::command::Command;
 use crate::robot::sensor::{due_sample, not_after};
@@ -103,6 +103,38 @@ struct Core {
     points: u64,
     /// The samples the gate refused in a row.
     refused: u32,
+    /// The motion measured from the last sample used to this point's (`Estimator::sampled`).
+    trail: Trail,
+}
+
+/// The last sample the filter used and the command since its instant: what the
+/// identification fits from, the motion measured (`control::identification`), not the
+/// estimate that a model it is fitting predicts.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+struct Trail {
+    /// The last sample used (none after a reset: the robot or the sensor jumped).
+    from: Option<Pose>,
+    /// The integral of the omega sent (rad) and the time (s) since its instant.
+    commanded: f64,
+    duration: f64,
+    /// From `from` to the sample this point used, if it used one.
+    measured: Option<Displacement>,
+}
+
+impl Trail {
+    fn passed(&mut self, step: &Step) {
+        self.commanded += step.command.omega * step.h;
+        self.duration += step.h;
+    }
+
+    /// A new sample `z` used: the displacement from the last if it was an update, none
+    /// after a reset.
+    fn sampled(&mut self, z: Pose, updated: bool) {
+        let from = self.from.filter(|_| updated);
+        self.measured =
+            from.map(|from| Displacement { from, to: z, commanded: self.commanded, duration: self.duration });
+        *self = Trail { from: Some(z), measured: self.measured, ..Trail::default() };
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -150,7 +182,9 @@ impl Estimator {
         let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
         let start = Pose::new(finite(first.x), finite(first.y), finite(first.theta));
         let belief = Belief::new(t0, start, spec.variances());
-        let core = Core { anchor: belief, current: belief.state, sample: 0, value: first, points: 0, refused: 0 };
+        let trail = Trail { from: is_finite(first).then_some(first), ..Trail::default() };
+        let core =
+            Core { anchor: belief, current: belief.state, sample: 0, value: first, points: 0, refused: 0, trail };
         let filter = Filter { t0, core, steps: VecDeque::new(), observed: None };
         Estimator { spec, mode: Mode::Filter(Box::new(filter)) }
     }
@@ -201,6 +235,15 @@ impl Estimator {
         }
     }
 
+    /// The motion between the last two samples used, when this communication point's
+    /// observation used the second: the identification's data (`Regulator::identify`).
+    pub fn sampled(&self) -> Option<Displacement> {
+        match &self.mode {
+            Mode::Exact(_) => None,
+            Mode::Filter(filter) => filter.now().trail.measured,
+        }
+    }
+
     /// The steps kept for replay (at most MAX_STEPS).
     pub fn stored(&self) -> usize {
         match &self.mode {
@@ -238,15 +281,18 @@ impl Filter {
         let mut core = self.core;
         for step in self.steps.range(..i) {
             core.anchor.propagate(step.command, step.h, step.turning);
+            core.trail.passed(step);
         }
         if new {
             (core.sample, core.value) = (sample, z);
             let r = spec.variances();
             if core.anchor.update(z, r) {
                 core.refused = 0;
+                core.trail.sampled(z, true);
             } else if core.refused >= REFUSALS_BEFORE_RESET {
                 core.anchor.reset(z, r);
                 core.refused = 0;
+                core.trail.sampled(z, false);
             } else {
                 core.refused += 1;
             }
@@ -263,6 +309,7 @@ impl Filter {
             self.core = core;
             self.steps.drain(..folded);
         }
+        self.core.trail.measured = None;
         if !(h > 0.0 && h.is_finite()) {
             return;
         }
@@ -274,6 +321,7 @@ impl Filter {
         if self.steps.len() > MAX_STEPS {
             if let Some(oldest) = self.steps.pop_front() {
                 self.core.anchor.propagate(oldest.command, oldest.h, oldest.turning);
+                self.core.trail.passed(&oldest);
             }
         }
     }

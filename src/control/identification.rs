@@ -79,6 +79,16 @@ impl Turning {
     pub const UNICYCLE: Turning = Turning { offset: 0.0, gain: 1.0 };
 }
 
+/// The motion measured between two instants: the poses at both and the integral of the
+/// omega sent (rad) over the `duration` (s) between them.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Displacement {
+    pub from: Pose,
+    pub to: Pose,
+    pub commanded: f64,
+    pub duration: f64,
+}
+
 /// Running sums of a weighted line fit y = a x + b (b fixed at 0 for `slope_through_0`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 struct Sums {
@@ -166,29 +176,36 @@ impl Identifier {
     /// that ended at `pose`.
     pub fn observe(&mut self, pose: Pose, omega: f64, h: f64) {
         if let Some(s) = self.start.filter(|s| s.h > 0.0) {
-            let dtheta = wrap(pose.theta - s.pose.theta);
-            let mid = s.pose.theta + dtheta / 2.0;
-            let (dx, dy) = (pose.x - s.pose.x, pose.y - s.pose.y);
-            let (sin_mid, cos_mid) = sin_cos(mid);
-            let lateral = dy * cos_mid - dx * sin_mid;
-            let b = self.block;
-            self.block = Block {
-                chord_turn: b.chord_turn + 2.0 * sin(dtheta / 2.0),
-                lateral: b.lateral + lateral,
-                commanded: b.commanded + s.omega * s.h,
-                turned: b.turned + dtheta,
-                duration: b.duration + s.h,
-            };
-            self.swept += dtheta.abs();
-            // the relative margin makes sums like 0.2499999 s count as a block
-            if self.block.duration >= BLOCK * (1.0 - 1e-9) {
-                let (b, forget) = (self.block, exp(-self.block.duration / MEMORY));
-                self.lateral.add(forget, b.chord_turn, b.lateral);
-                self.turn.add(forget, b.commanded / b.duration, b.turned / b.duration);
-                self.block = Block::default();
-            }
+            self.fit(&Displacement { from: s.pose, to: pose, commanded: s.omega * s.h, duration: s.h });
         }
         self.start = Some(Start { pose, omega, h });
+    }
+
+    /// Adds the motion `m` to the block in progress, and the block to the fits once it
+    /// lasts BLOCK.
+    pub fn fit(&mut self, m: &Displacement) {
+        let (from, to) = (m.from, m.to);
+        let dtheta = wrap(to.theta - from.theta);
+        let mid = from.theta + dtheta / 2.0;
+        let (dx, dy) = (to.x - from.x, to.y - from.y);
+        let (sin_mid, cos_mid) = sin_cos(mid);
+        let lateral = dy * cos_mid - dx * sin_mid;
+        let b = self.block;
+        self.block = Block {
+            chord_turn: b.chord_turn + 2.0 * sin(dtheta / 2.0),
+            lateral: b.lateral + lateral,
+            commanded: b.commanded + m.commanded,
+            turned: b.turned + dtheta,
+            duration: b.duration + m.duration,
+        };
+        self.swept += dtheta.abs();
+        // the relative margin makes sums like 0.2499999 s count as a block
+        if self.block.duration >= BLOCK * (1.0 - 1e-9) {
+            let (b, forget) = (self.block, exp(-self.block.duration / MEMORY));
+            self.lateral.add(forget, b.chord_turn, b.lateral);
+            self.turn.add(forget, b.commanded / b.duration, b.turned / b.duration);
+            self.block = Block::default();
+        }
     }
 
     /// Drops the step under way: a pose far off the plan (a glitch, a master's initial

@@ -5,7 +5,7 @@
 
 use crate::control::controller::{Controller, ControllerKind, GainSet, Gains};
 use crate::control::estimator::EstimatorSpec;
-use crate::control::identification::{Identification, Identifier, Turning, MIN_OFFSET};
+use crate::control::identification::{Displacement, Identification, Identifier, Turning, MIN_OFFSET};
 use crate::control::sample::Sample;
 use crate::numerics::geometry::{frame, wrap, Direction, Pose, Vec2};
 use crate::planning::candidate::Assessed;
@@ -289,6 +289,10 @@ pub struct Regulator {
     /// also showed the gain fit's closed-loop bias: the tracker's compensation of d2(t)
     /// correlates the omega sent with the turn rate, and read as a gain.)
     identifier: Option<Identifier>,
+    /// The identification fits the sensor's samples (`identify`), not the poses tracked
+    /// with: with a filtered estimate (`Config::estimator` not exact) those move as the
+    /// filter's model predicts between samples, the unicycle before the fits are used.
+    sampled: bool,
     /// The turning-point offset c (m) the plan was made for: the pose and goal are moved
     /// c back along their headings (0: the reported point).
     offset: f64,
@@ -344,6 +348,7 @@ impl Regulator {
             },
             identifier: (config.identify == Identification::On && config.planner.kind == PlannerKind::HeadingExact)
                 .then(Identifier::default),
+            sampled: !config.estimator.is_exact(),
             offset: 0.0,
             start_time: t0,
         }
@@ -620,7 +625,7 @@ impl Regulator {
                 (limited, self.previous) = (sent.active, Some((sent.command, h)));
             }
             // as the integral states, the fits hold while the pose is far off the plan
-            match (self.identifier.as_mut(), tracking.clipped) {
+            match (self.identifier.as_mut().filter(|_| !self.sampled), tracking.clipped) {
                 (Some(identifier), false) => identifier.observe(tracking.pose, sent.command.omega, h),
                 (Some(identifier), true) => identifier.interrupt(),
                 (None, _) => {}
@@ -628,6 +633,15 @@ impl Regulator {
         }
         if !tracking.clipped && !limited && tracking.terminal.is_none() {
             self.controller.advance(&self.point, &tracking.sample, h);
+        }
+    }
+
+    /// Fits the motion measured between two samples the estimator used
+    /// (`Estimator::sampled`), with a sensor that is not exact; the samples the filter's
+    /// gate refused are left out, and no motion spans a reset.
+    pub fn identify(&mut self, measured: &Displacement) {
+        if let Some(identifier) = self.identifier.as_mut().filter(|_| self.sampled) {
+            identifier.fit(measured);
         }
     }
 

@@ -204,6 +204,9 @@ pub fn run(scenario: &Scenario) -> Result<Outcome, Error> {
             sampler.commit(&scenario.sensor, t, motion.pose, reading);
             motion = scenario.plant.step(motion, t, h, command, scenario.push_at(t));
             regulator.advance(&tracking, h);
+            if let Some(measured) = estimator.sampled() {
+                regulator.identify(&measured);
+            }
             estimator.predict(command, h, regulator.turning());
         }
     }

@@ -503,6 +503,9 @@ impl Model for PoseRegulator {
             return Err(Failure::fatal(Problem::NotPlanned));
         };
         planned.regulator.advance(tracking, h);
+        if let Some(measured) = self.estimator.sampled() {
+            planned.regulator.identify(&measured);
+        }
         self.estimator.predict(self.out.command, h, planned.regulator.turning());
         self.steps = self.steps.saturating_add(1).min(2);
         Ok(())
