@@ -45,14 +45,23 @@ const HEADING_AT_REST: f64 = 1e-9; // rad^2 / s
 const HEADING_PER_MOTION: f64 = 1e-6; // rad^2 / m or rad^2 / rad
 const D_AT_REST: f64 = 1e-7; // (m/s)^2 / s, (rad/s)^2 / s
 const D_PER_MOTION: f64 = 2e-6; // (m/s)^2 / m or / rad, and (rad/s)^2 likewise
+/// The disturbances' share per motion on a vehicle identified as no unicycle
+/// (`Turning`), times D_PER_MOTION: a constant offset c and gain g only approximate a
+/// skid steer, whose slip changes with the manoeuvre (the Husky's g is 0.1 on the spot
+/// and about 0.3 on the move), and d1, d2 must follow what they leave out. On the
+/// Husky's vehicle table with identify=1 (runs within 10 mm and 1 deg, motion capture
+/// and GPS + compass of 24 each): 1 gave 21 and 5, 3 gave 20 and 7, 10 gave 21 and 8,
+/// 30 gave 17 and 3.
+const SKID_NOISE: f64 = 10.0;
 
 /// The process noise densities (x, y, theta, d1, d2) at body velocities (v, omega):
-/// those of the plant, the commands plus the disturbances.
-fn process_noise(v: f64, omega: f64) -> [f64; N] {
+/// those of the plant, the commands plus the disturbances, on the vehicle `turning`.
+fn process_noise(v: f64, omega: f64, turning: Turning) -> [f64; N] {
+    let scale = if turning == Turning::UNICYCLE { 1.0 } else { SKID_NOISE };
     let (travel, turn) = (v.abs(), omega.abs());
     let position = POSITION_AT_REST + POSITION_PER_METRE * travel;
     let heading = HEADING_AT_REST + HEADING_PER_MOTION * (travel + turn);
-    let d = D_AT_REST + D_PER_MOTION * (travel + turn);
+    let d = D_AT_REST + D_PER_MOTION * scale * (travel + turn);
     [position, position, heading, d, d]
 }
 
@@ -136,7 +145,7 @@ impl Belief {
         let [_, _, theta, d1, d2] = self.state.mean;
         let (v, omega) = (w.v + d1, turning.gain * w.omega + d2);
         let f = transition(theta, v, omega, h, turning.offset);
-        let noise = diagonal(process_noise(v, omega).map(|q| q * h));
+        let noise = diagonal(process_noise(v, omega, turning).map(|q| q * h));
         self.covariance = conditioned(sum(&congruence(&f, &self.covariance), &noise));
         self.state.propagate(w, h, turning);
     }
