@@ -46,6 +46,11 @@ pub const MIN_OFFSET: f64 = 0.01;
 /// The least standard deviation of the omega sent over the memory (rad/s) before the
 /// gain is used.
 pub const MIN_SPREAD: f64 = 0.05;
+/// How many standard errors of its fit an estimate must depart by (c from 0, g from 1):
+/// with a noisy sensor the first blocks' fits can explain their few points well by
+/// chance (the Pioneer 3-DX with a GPS + compass read c = -0.22 m, g = 0.34 in its first
+/// 2 s).
+pub const SIGNIFICANCE: f64 = 3.0;
 /// The least |g - 1| used.
 pub const MIN_GAIN_CHANGE: f64 = 0.15;
 /// The range the gain used is kept in: at most 3 times the command, as the fit on a
@@ -127,6 +132,20 @@ impl Sums {
     fn fit(&self) -> f64 {
         let cross = self.n * self.xy - self.x * self.y;
         cross * cross / (self.spread() * (self.n * self.yy - self.y * self.y))
+    }
+
+    /// The standard error of the slope of the fit with an intercept (NaN with 2 blocks
+    /// or fewer: no test passes on it).
+    fn slope_error(&self) -> f64 {
+        let cross = self.n * self.xy - self.x * self.y;
+        let residual = ((self.n * self.yy - self.y * self.y) - cross * cross / self.spread()).max(0.0) / self.n;
+        (residual / (self.n - 2.0) * self.n / self.spread()).sqrt()
+    }
+
+    /// The standard error of the slope of the fit through the origin (NaN with 1 block).
+    fn slope_error_through_0(&self) -> f64 {
+        let residual = (self.yy - self.xy * self.xy / self.xx).max(0.0);
+        (residual / (self.n - 1.0) / self.xx).sqrt()
     }
 
     /// The slope of the fit through the origin.
@@ -218,7 +237,12 @@ impl Identifier {
     /// significant; else 0.
     pub fn offset(&self) -> f64 {
         let c = self.lateral.slope_through_0();
-        match self.swept >= MIN_SWEEP && c.abs() > MIN_OFFSET && self.lateral.fit_through_0() >= MIN_FIT {
+        let fitted = self.lateral.fit_through_0() >= MIN_FIT;
+        match self.swept >= MIN_SWEEP
+            && c.abs() > MIN_OFFSET
+            && fitted
+            && c.abs() > SIGNIFICANCE * self.lateral.slope_error_through_0()
+        {
             true => c,
             false => 0.0,
         }
@@ -229,7 +253,8 @@ impl Identifier {
         let n = self.turn.n;
         let excited = n > 0.0 && self.turn.spread() > (MIN_SPREAD * n).powi(2);
         let g = self.turn.slope();
-        (excited && (g - 1.0).abs() > MIN_GAIN_CHANGE && self.turn.fit() >= MIN_FIT)
+        let departs = (g - 1.0).abs() > MIN_GAIN_CHANGE;
+        (excited && departs && self.turn.fit() >= MIN_FIT && (g - 1.0).abs() > SIGNIFICANCE * self.turn.slope_error())
             .then(|| g.clamp(GAIN_RANGE.0, GAIN_RANGE.1))
     }
 
