@@ -361,3 +361,29 @@ fn the_history_stays_bounded() {
         assert!(estimator.stored() <= 27, "{} at step {n}", estimator.stored());
     }
 }
+
+#[test]
+fn the_motion_between_the_samples_used_is_handed_on() {
+    // the identification fits the samples, not the estimate (Estimator::sampled): each
+    // used sample comes with the one before it and the omega sent in between
+    let spec = EstimatorSpec { period: 0.1, latency: 0.05, sigma_xy: 0.01, sigma_theta: 0.02 };
+    let w = Command { v: 0.3, omega: 0.5 };
+    let pose_at = |t: f64| arc(PAPER_START, w.v, w.omega, t, Vec2::ZERO);
+    let mut estimator = Estimator::new(spec, 0.0, pose_at(0.0));
+    let mut handed = Vec::new();
+    for k in 1..=100 {
+        estimator.predict(w, H, Turning::UNICYCLE);
+        let t = k as f64 * H;
+        // the sample last delivered: taken at a multiple of the period, latency before
+        let taken = ((t - spec.latency) / spec.period + 1e-9).floor().max(0.0) * spec.period;
+        estimator.observe(t, pose_at(taken));
+        handed.extend(estimator.sampled().map(|m| (taken, m)));
+    }
+    // samples 1 to 9 (sample 0 is the start pose)
+    assert_eq!(handed.len(), 9);
+    for (j, (taken, m)) in handed.iter().enumerate() {
+        let from = if j == 0 { pose_at(0.0) } else { handed[j - 1].1.to };
+        assert_eq!((m.from, m.to), (from, pose_at(*taken)));
+        assert!((m.duration - spec.period).abs() < 1e-9 && (m.commanded - w.omega * spec.period).abs() < 1e-9, "{m:?}");
+    }
+}

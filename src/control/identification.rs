@@ -302,6 +302,31 @@ mod tests {
     }
 
     #[test]
+    fn the_motion_between_samples_fits_as_the_steps_do() {
+        // every 10th pose of a skid steer as a sample, with the omega sent in between
+        let (c, g, h) = (0.175, 0.5, 0.01);
+        let mut poses = Vec::new();
+        let mut id = Identifier::default();
+        let (mut x, mut y, mut theta) = (0.5, -0.2, 0.3);
+        for k in 0..=3000 {
+            let (v, omega) = (0.3, 0.8 * (k as f64 * h * 0.7).sin());
+            let u = frame(theta).0;
+            poses.push((Pose::new(x + c * u.x, y + c * u.y, theta), omega));
+            let w = g * omega;
+            let chord = if w == 0.0 { v * h } else { 2.0 * v / w * (w * h / 2.0).sin() };
+            (x, y, theta) =
+                (x + chord * (theta + w * h / 2.0).cos(), y + chord * (theta + w * h / 2.0).sin(), theta + w * h);
+        }
+        for pair in poses.chunks(10).collect::<Vec<_>>().windows(2) {
+            let commanded = pair[0].iter().map(|(_, omega)| omega * h).sum();
+            id.fit(&Displacement { from: pair[0][0].0, to: pair[1][0].0, commanded, duration: 10.0 * h });
+        }
+        let (c_fit, g_fit) = id.estimates();
+        assert!((c_fit - c).abs() < 1e-3 && (g_fit - g).abs() < 1e-3, "c = {c_fit}, g = {g_fit}");
+        assert_eq!(id.turning(), Turning { offset: c_fit, gain: g_fit });
+    }
+
+    #[test]
     fn an_interrupted_step_is_not_fitted() {
         // a master's initial zeros, then the robot 3.6 m away: one step of that would read
         // as metres of sideways slip
