@@ -6,7 +6,11 @@
 //! ```
 //!
 //! propagated exactly over a step with the command held (the plant's arc), the
-//! covariance through the arc's Jacobian, and updated by a pose measurement.
+//! covariance through the arc's Jacobian, and updated by a pose measurement. On a
+//! vehicle identified as no unicycle (`Turning`, control::identification) the arc is
+//! that of the point it turns about, `offset` behind the reported one, at turn rate
+//! gain omega + d2: a unicycle model would lag its sideways slip and leave d2 to absorb
+//! (gain - 1) omega, which changes with every command.
 
 use crate::control::identification::Turning;
 use crate::numerics::geometry::{frame, wrap, Pose, Vec2};

@@ -1,10 +1,19 @@
 //! Online identification of how the vehicle departs from the unicycle the trackers
-//! assume, from the pose at successive communication points and the command held over
-//! each step: where it turns about (the offset c of the reported point ahead of its
-//! no-slip point) and how much of the commanded omega it turns by (the gain g). A skid
-//! steer (the Husky in Bullet: c = 0.175 m and g = 0.3 fitted offline over whole runs) is a unicycle about a point behind
-//! the one it reports, turning by a fraction of the command; the regulator tracks that
-//! point and divides its omega by g (`runtime::regulator`).
+//! assume, from successive poses and the command held between them: where it turns
+//! about (the offset c of the reported point ahead of its no-slip point) and how much of
+//! the commanded omega it turns by (the gain g). A skid steer (the Husky in Bullet:
+//! c = 0.175 m and g = 0.3 fitted offline over whole runs) is a unicycle about a point
+//! behind the one it reports, turning by a fraction of the command; the regulator tracks
+//! that point and divides its omega by g (`runtime::regulator`), and the pose estimator
+//! predicts with both (`Turning`, `control::ekf`).
+//!
+//! The poses are the inputs at successive communication points when the pose is exact
+//! (`Identifier::observe`), and with a noisy sensor the samples the estimator used, at
+//! their instants, with the omega sent in between (`Displacement`,
+//! `Estimator::sampled`): the estimate moves as the filter's model predicts between
+//! samples (a unicycle until the fits are used), so fitted it would hide what is
+//! fitted (on the Husky with a motion capture c then wandered to 0.07 m, with a GPS +
+//! compass it stayed near 0).
 //!
 //! Both fits are least squares with exponential forgetting (memory MEMORY), i.e. RLS
 //! solved from its running sums, over blocks of BLOCK s (the steps' sums): a block
@@ -22,10 +31,11 @@
 //! An estimate is used only once it is significant (`Identifier::offset`,
 //! `Identifier::gain`): enough excitation (the heading swept MIN_SWEEP in all, the
 //! blocks' omega spread by MIN_SPREAD over the memory), a fit that explains the data
-//! (R^2 >= MIN_FIT) and a departure beyond the threshold (|c| > MIN_OFFSET,
-//! |g - 1| > MIN_GAIN_CHANGE). An ideal unicycle stays below both thresholds by orders
-//! of magnitude, so the regulator runs exactly as without identification: the same
-//! floating-point operations, bit for bit.
+//! (R^2 >= MIN_FIT), a departure beyond the threshold (|c| > MIN_OFFSET,
+//! |g - 1| > MIN_GAIN_CHANGE) and beyond SIGNIFICANCE standard errors of the fit. An
+//! ideal unicycle stays below the thresholds by orders of magnitude, so the regulator
+//! runs exactly as without identification: the same floating-point operations, bit for
+//! bit.
 
 use crate::numerics::geometry::{wrap, Pose};
 use crate::numerics::math::{exp, sin, sin_cos};
@@ -63,7 +73,9 @@ pub const GAIN_RANGE: (f64, f64) = (1.0 / 3.0, 1.5);
 /// Whether the regulator identifies the vehicle and uses what it finds. Off by default
 /// for now: on, the Husky ends within 0.4 mm in fmpy's simulate_ssp as in our master,
 /// but with a noisy pose sensor and no `pose_*` told, the raw inputs' noise moves the
-/// runs (simulate_ssp and our master 1.4e-4 m apart with motion capture, were 1.9e-5 m).
+/// runs (simulate_ssp and our master 1.4e-4 m apart with motion capture, were 1.9e-5 m),
+/// and told a GPS + compass the Husky is within 10 mm and 1 deg in 5 of 24 runs
+/// (docs/real_vehicles.md 5).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Identification {
     #[default]
