@@ -18,7 +18,9 @@
 //! nothing else is kept.
 //!
 //! At each communication point t: `observe(t, input)`, then `estimate()` for the
-//! regulator; the step: `predict(command, h)`.
+//! regulator and `sampled()` for its identification (the motion between the samples
+//! used, control::identification); the step: `predict(command, h, turning)`, with the
+//! vehicle as identified.
 
 use crate::control::ekf::{Belief, State, VARIANCE_FLOOR};
 use crate::control::identification::{Displacement, Turning};
@@ -130,10 +132,9 @@ impl Trail {
     /// A new sample `z` used: the displacement from the last if it was an update, none
     /// after a reset.
     fn sampled(&mut self, z: Pose, updated: bool) {
-        let from = self.from.filter(|_| updated);
-        self.measured =
-            from.map(|from| Displacement { from, to: z, commanded: self.commanded, duration: self.duration });
-        *self = Trail { from: Some(z), measured: self.measured, ..Trail::default() };
+        let (commanded, duration) = (self.commanded, self.duration);
+        let measured = self.from.filter(|_| updated).map(|from| Displacement { from, to: z, commanded, duration });
+        *self = Trail { from: Some(z), measured, ..Trail::default() };
     }
 }
 
