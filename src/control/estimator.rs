@@ -18,9 +18,12 @@
 //! nothing else is kept.
 //!
 //! At each communication point t: `observe(t, input)`, then `estimate()` for the
-//! regulator; the step: `predict(command, h)`.
+//! regulator and `sampled()` for its identification (the motion between the samples
+//! used, control::identification); the step: `predict(command, h, turning)`, with the
+//! vehicle as identified.
 
 use crate::control::ekf::{Belief, State, VARIANCE_FLOOR};
+use crate::control::identification::{Displacement, Turning};
 use crate::numerics::geometry::Pose;
 use crate::robot::command::Command;
 use crate::robot::sensor::{due_sample, not_after};
@@ -77,12 +80,14 @@ pub const MAX_STEPS: usize = 1024;
 /// robot or the sensor, not an outlier).
 const REFUSALS_BEFORE_RESET: u32 = 2;
 
-/// A step the estimate was carried over: `h` seconds of `command` from `time`.
+/// A step the estimate was carried over: `h` seconds of `command` from `time`, on the
+/// vehicle as identified then.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 struct Step {
     time: f64,
     h: f64,
     command: Command,
+    turning: Turning,
 }
 
 /// What an observation changes.
@@ -100,6 +105,37 @@ struct Core {
     points: u64,
     /// The samples the gate refused in a row.
     refused: u32,
+    /// The motion measured from the last sample used to this point's (`Estimator::sampled`).
+    trail: Trail,
+}
+
+/// The last sample the filter used and the command since its instant: what the
+/// identification fits from, the motion measured (`control::identification`), not the
+/// estimate that a model it is fitting predicts.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+struct Trail {
+    /// The last sample used (none after a reset: the robot or the sensor jumped).
+    from: Option<Pose>,
+    /// The integral of the omega sent (rad) and the time (s) since its instant.
+    commanded: f64,
+    duration: f64,
+    /// From `from` to the sample this point used, if it used one.
+    measured: Option<Displacement>,
+}
+
+impl Trail {
+    fn passed(&mut self, step: &Step) {
+        self.commanded += step.command.omega * step.h;
+        self.duration += step.h;
+    }
+
+    /// A new sample `z` used: the displacement from the last if it was an update, none
+    /// after a reset.
+    fn sampled(&mut self, z: Pose, updated: bool) {
+        let (commanded, duration) = (self.commanded, self.duration);
+        let measured = self.from.filter(|_| updated).map(|from| Displacement { from, to: z, commanded, duration });
+        *self = Trail { from: Some(z), measured, ..Trail::default() };
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -147,7 +183,9 @@ impl Estimator {
         let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
         let start = Pose::new(finite(first.x), finite(first.y), finite(first.theta));
         let belief = Belief::new(t0, start, spec.variances());
-        let core = Core { anchor: belief, current: belief.state, sample: 0, value: first, points: 0, refused: 0 };
+        let trail = Trail { from: is_finite(first).then_some(first), ..Trail::default() };
+        let core =
+            Core { anchor: belief, current: belief.state, sample: 0, value: first, points: 0, refused: 0, trail };
         let filter = Filter { t0, core, steps: VecDeque::new(), observed: None };
         Estimator { spec, mode: Mode::Filter(Box::new(filter)) }
     }
@@ -187,13 +225,23 @@ impl Estimator {
         }
     }
 
-    /// Carries the estimate over a step of `h` seconds with `command` held, committing
-    /// the observation. A non-finite command counts as 0; a step that is not positive and
-    /// finite is not taken.
+    /// Carries the estimate over a step of `h` seconds with `command` held on the vehicle
+    /// `turning` (as identified: `Regulator::turning`; `Turning::UNICYCLE` the paper's
+    /// robot), committing the observation. A non-finite command counts as 0; a step that
+    /// is not positive and finite is not taken.
     #[inline]
-    pub fn predict(&mut self, command: Command, h: f64) {
+    pub fn predict(&mut self, command: Command, h: f64, turning: Turning) {
         if let Mode::Filter(filter) = &mut self.mode {
-            filter.predict(command, h);
+            filter.predict(command, h, turning);
+        }
+    }
+
+    /// The motion between the last two samples used, when this communication point's
+    /// observation used the second: the identification's data (`Regulator::identify`).
+    pub fn sampled(&self) -> Option<Displacement> {
+        match &self.mode {
+            Mode::Exact(_) => None,
+            Mode::Filter(filter) => filter.now().trail.measured,
         }
     }
 
@@ -233,43 +281,48 @@ impl Filter {
         // no sample to come measures before the instant of this one: the anchor moves there
         let mut core = self.core;
         for step in self.steps.range(..i) {
-            core.anchor.propagate(step.command, step.h);
+            core.anchor.propagate(step.command, step.h, step.turning);
+            core.trail.passed(step);
         }
         if new {
             (core.sample, core.value) = (sample, z);
             let r = spec.variances();
             if core.anchor.update(z, r) {
                 core.refused = 0;
+                core.trail.sampled(z, true);
             } else if core.refused >= REFUSALS_BEFORE_RESET {
                 core.anchor.reset(z, r);
                 core.refused = 0;
+                core.trail.sampled(z, false);
             } else {
                 core.refused += 1;
             }
             core.current = self.steps.range(i..).fold(core.anchor.state, |mut state, step| {
-                state.propagate(step.command, step.h);
+                state.propagate(step.command, step.h, step.turning);
                 state
             });
         }
         self.observed = Some((core, i));
     }
 
-    fn predict(&mut self, command: Command, h: f64) {
+    fn predict(&mut self, command: Command, h: f64, turning: Turning) {
         if let Some((core, folded)) = self.observed.take() {
             self.core = core;
             self.steps.drain(..folded);
         }
+        self.core.trail.measured = None;
         if !(h > 0.0 && h.is_finite()) {
             return;
         }
         let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
         let command = Command { v: finite(command.v), omega: finite(command.omega) };
-        self.steps.push_back(Step { time: self.core.current.time, h, command });
-        self.core.current.propagate(command, h);
+        self.steps.push_back(Step { time: self.core.current.time, h, command, turning });
+        self.core.current.propagate(command, h, turning);
         self.core.points += 1;
         if self.steps.len() > MAX_STEPS {
             if let Some(oldest) = self.steps.pop_front() {
-                self.core.anchor.propagate(oldest.command, oldest.h);
+                self.core.anchor.propagate(oldest.command, oldest.h, oldest.turning);
+                self.core.trail.passed(&oldest);
             }
         }
     }

@@ -1,10 +1,19 @@
 //! Online identification of how the vehicle departs from the unicycle the trackers
-//! assume, from the pose at successive communication points and the command held over
-//! each step: where it turns about (the offset c of the reported point ahead of its
-//! no-slip point) and how much of the commanded omega it turns by (the gain g). A skid
-//! steer (the Husky in Bullet: c = 0.175 m and g = 0.3 fitted offline over whole runs) is a unicycle about a point behind
-//! the one it reports, turning by a fraction of the command; the regulator tracks that
-//! point and divides its omega by g (`runtime::regulator`).
+//! assume, from successive poses and the command held between them: where it turns
+//! about (the offset c of the reported point ahead of its no-slip point) and how much of
+//! the commanded omega it turns by (the gain g). A skid steer (the Husky in Bullet:
+//! c = 0.175 m and g = 0.3 fitted offline over whole runs) is a unicycle about a point
+//! behind the one it reports, turning by a fraction of the command; the regulator tracks
+//! that point and divides its omega by g (`runtime::regulator`), and the pose estimator
+//! predicts with both (`Turning`, `control::ekf`).
+//!
+//! The poses are the inputs at successive communication points when the pose is exact
+//! (`Identifier::observe`), and with a noisy sensor the samples the estimator used, at
+//! their instants, with the omega sent in between (`Displacement`,
+//! `Estimator::sampled`): the estimate moves as the filter's model predicts between
+//! samples (a unicycle until the fits are used), so fitted it would hide what is
+//! fitted (on the Husky with a motion capture c then wandered to 0.07 m, with a GPS +
+//! compass it stayed near 0).
 //!
 //! Both fits are least squares with exponential forgetting (memory MEMORY), i.e. RLS
 //! solved from its running sums, over blocks of BLOCK s (the steps' sums): a block
@@ -22,10 +31,11 @@
 //! An estimate is used only once it is significant (`Identifier::offset`,
 //! `Identifier::gain`): enough excitation (the heading swept MIN_SWEEP in all, the
 //! blocks' omega spread by MIN_SPREAD over the memory), a fit that explains the data
-//! (R^2 >= MIN_FIT) and a departure beyond the threshold (|c| > MIN_OFFSET,
-//! |g - 1| > MIN_GAIN_CHANGE). An ideal unicycle stays below both thresholds by orders
-//! of magnitude, so the regulator runs exactly as without identification: the same
-//! floating-point operations, bit for bit.
+//! (R^2 >= MIN_FIT), a departure beyond the threshold (|c| > MIN_OFFSET,
+//! |g - 1| > MIN_GAIN_CHANGE) and beyond SIGNIFICANCE standard errors of the fit. An
+//! ideal unicycle stays below the thresholds by orders of magnitude, so the regulator
+//! runs exactly as without identification: the same floating-point operations, bit for
+//! bit.
 
 use crate::numerics::geometry::{wrap, Pose};
 use crate::numerics::math::{exp, sin, sin_cos};
@@ -46,6 +56,11 @@ pub const MIN_OFFSET: f64 = 0.01;
 /// The least standard deviation of the omega sent over the memory (rad/s) before the
 /// gain is used.
 pub const MIN_SPREAD: f64 = 0.05;
+/// How many standard errors of its fit an estimate must depart by (c from 0, g from 1):
+/// with a noisy sensor the first blocks' fits can explain their few points well by
+/// chance (the Pioneer 3-DX with a GPS + compass read c = -0.22 m, g = 0.34 in its first
+/// 2 s).
+pub const SIGNIFICANCE: f64 = 3.0;
 /// The least |g - 1| used.
 pub const MIN_GAIN_CHANGE: f64 = 0.15;
 /// The range the gain used is kept in: at most 3 times the command, as the fit on a
@@ -58,12 +73,37 @@ pub const GAIN_RANGE: (f64, f64) = (1.0 / 3.0, 1.5);
 /// Whether the regulator identifies the vehicle and uses what it finds. Off by default
 /// for now: on, the Husky ends within 0.4 mm in fmpy's simulate_ssp as in our master,
 /// but with a noisy pose sensor and no `pose_*` told, the raw inputs' noise moves the
-/// runs (simulate_ssp and our master 1.4e-4 m apart with motion capture, were 1.9e-5 m).
+/// runs (simulate_ssp and our master 1.4e-4 m apart with motion capture, were 1.9e-5 m),
+/// and told a GPS + compass the Husky is within 10 mm and 1 deg in 5 of 24 runs
+/// (docs/real_vehicles.md 5).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Identification {
     #[default]
     Off,
     On,
+}
+
+/// The vehicle as far as it is identified, as the estimator predicts it
+/// (`control::ekf`): the reported point sits `offset` m ahead of the point it turns about
+/// and it turns by `gain` times the omega sent. `UNICYCLE` (0, 1) is the paper's robot.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Turning {
+    pub offset: f64,
+    pub gain: f64,
+}
+
+impl Turning {
+    pub const UNICYCLE: Turning = Turning { offset: 0.0, gain: 1.0 };
+}
+
+/// The motion measured between two instants: the poses at both and the integral of the
+/// omega sent (rad) over the `duration` (s) between them.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Displacement {
+    pub from: Pose,
+    pub to: Pose,
+    pub commanded: f64,
+    pub duration: f64,
 }
 
 /// Running sums of a weighted line fit y = a x + b (b fixed at 0 for `slope_through_0`).
@@ -104,6 +144,20 @@ impl Sums {
     fn fit(&self) -> f64 {
         let cross = self.n * self.xy - self.x * self.y;
         cross * cross / (self.spread() * (self.n * self.yy - self.y * self.y))
+    }
+
+    /// The standard error of the slope of the fit with an intercept (NaN with 2 blocks
+    /// or fewer: no test passes on it).
+    fn slope_error(&self) -> f64 {
+        let cross = self.n * self.xy - self.x * self.y;
+        let residual = ((self.n * self.yy - self.y * self.y) - cross * cross / self.spread()).max(0.0) / self.n;
+        (residual / (self.n - 2.0) * self.n / self.spread()).sqrt()
+    }
+
+    /// The standard error of the slope of the fit through the origin (NaN with 1 block).
+    fn slope_error_through_0(&self) -> f64 {
+        let residual = (self.yy - self.xy * self.xy / self.xx).max(0.0);
+        (residual / (self.n - 1.0) / self.xx).sqrt()
     }
 
     /// The slope of the fit through the origin.
@@ -153,29 +207,36 @@ impl Identifier {
     /// that ended at `pose`.
     pub fn observe(&mut self, pose: Pose, omega: f64, h: f64) {
         if let Some(s) = self.start.filter(|s| s.h > 0.0) {
-            let dtheta = wrap(pose.theta - s.pose.theta);
-            let mid = s.pose.theta + dtheta / 2.0;
-            let (dx, dy) = (pose.x - s.pose.x, pose.y - s.pose.y);
-            let (sin_mid, cos_mid) = sin_cos(mid);
-            let lateral = dy * cos_mid - dx * sin_mid;
-            let b = self.block;
-            self.block = Block {
-                chord_turn: b.chord_turn + 2.0 * sin(dtheta / 2.0),
-                lateral: b.lateral + lateral,
-                commanded: b.commanded + s.omega * s.h,
-                turned: b.turned + dtheta,
-                duration: b.duration + s.h,
-            };
-            self.swept += dtheta.abs();
-            // the relative margin makes sums like 0.2499999 s count as a block
-            if self.block.duration >= BLOCK * (1.0 - 1e-9) {
-                let (b, forget) = (self.block, exp(-self.block.duration / MEMORY));
-                self.lateral.add(forget, b.chord_turn, b.lateral);
-                self.turn.add(forget, b.commanded / b.duration, b.turned / b.duration);
-                self.block = Block::default();
-            }
+            self.fit(&Displacement { from: s.pose, to: pose, commanded: s.omega * s.h, duration: s.h });
         }
         self.start = Some(Start { pose, omega, h });
+    }
+
+    /// Adds the motion `m` to the block in progress, and the block to the fits once it
+    /// lasts BLOCK.
+    pub fn fit(&mut self, m: &Displacement) {
+        let (from, to) = (m.from, m.to);
+        let dtheta = wrap(to.theta - from.theta);
+        let mid = from.theta + dtheta / 2.0;
+        let (dx, dy) = (to.x - from.x, to.y - from.y);
+        let (sin_mid, cos_mid) = sin_cos(mid);
+        let lateral = dy * cos_mid - dx * sin_mid;
+        let b = self.block;
+        self.block = Block {
+            chord_turn: b.chord_turn + 2.0 * sin(dtheta / 2.0),
+            lateral: b.lateral + lateral,
+            commanded: b.commanded + m.commanded,
+            turned: b.turned + dtheta,
+            duration: b.duration + m.duration,
+        };
+        self.swept += dtheta.abs();
+        // the relative margin makes sums like 0.2499999 s count as a block
+        if self.block.duration >= BLOCK * (1.0 - 1e-9) {
+            let (b, forget) = (self.block, exp(-self.block.duration / MEMORY));
+            self.lateral.add(forget, b.chord_turn, b.lateral);
+            self.turn.add(forget, b.commanded / b.duration, b.turned / b.duration);
+            self.block = Block::default();
+        }
     }
 
     /// Drops the step under way: a pose far off the plan (a glitch, a master's initial
@@ -188,7 +249,12 @@ impl Identifier {
     /// significant; else 0.
     pub fn offset(&self) -> f64 {
         let c = self.lateral.slope_through_0();
-        match self.swept >= MIN_SWEEP && c.abs() > MIN_OFFSET && self.lateral.fit_through_0() >= MIN_FIT {
+        let fitted = self.lateral.fit_through_0() >= MIN_FIT;
+        match self.swept >= MIN_SWEEP
+            && c.abs() > MIN_OFFSET
+            && fitted
+            && c.abs() > SIGNIFICANCE * self.lateral.slope_error_through_0()
+        {
             true => c,
             false => 0.0,
         }
@@ -199,8 +265,14 @@ impl Identifier {
         let n = self.turn.n;
         let excited = n > 0.0 && self.turn.spread() > (MIN_SPREAD * n).powi(2);
         let g = self.turn.slope();
-        (excited && (g - 1.0).abs() > MIN_GAIN_CHANGE && self.turn.fit() >= MIN_FIT)
+        let departs = (g - 1.0).abs() > MIN_GAIN_CHANGE;
+        (excited && departs && self.turn.fit() >= MIN_FIT && (g - 1.0).abs() > SIGNIFICANCE * self.turn.slope_error())
             .then(|| g.clamp(GAIN_RANGE.0, GAIN_RANGE.1))
+    }
+
+    /// The offset and gain used (`offset`, `gain`): the unicycle until they are significant.
+    pub fn turning(&self) -> Turning {
+        Turning { offset: self.offset(), gain: self.gain().unwrap_or(1.0) }
     }
 
     /// The fits as they stand, significant or not: (c m, g); (0, 1) before any data.
@@ -239,6 +311,31 @@ mod tests {
         assert!((c - 0.175).abs() < 1e-9 && (g - 0.5).abs() < 1e-6, "c = {c}, g = {g}");
         assert_eq!((id.offset(), id.gain().map(|g| (g - 0.5).abs() < 1e-6)), (c, Some(true)));
         assert_eq!(drive(0.175, 0.1, 0.0, 0.01, 3000).gain(), Some(GAIN_RANGE.0), "bounded");
+    }
+
+    #[test]
+    fn the_motion_between_samples_fits_as_the_steps_do() {
+        // every 10th pose of a skid steer as a sample, with the omega sent in between
+        let (c, g, h) = (0.175, 0.5, 0.01);
+        let mut poses = Vec::new();
+        let mut id = Identifier::default();
+        let (mut x, mut y, mut theta) = (0.5, -0.2, 0.3);
+        for k in 0..=3000 {
+            let (v, omega) = (0.3, 0.8 * (k as f64 * h * 0.7).sin());
+            let u = frame(theta).0;
+            poses.push((Pose::new(x + c * u.x, y + c * u.y, theta), omega));
+            let w = g * omega;
+            let chord = if w == 0.0 { v * h } else { 2.0 * v / w * (w * h / 2.0).sin() };
+            (x, y, theta) =
+                (x + chord * (theta + w * h / 2.0).cos(), y + chord * (theta + w * h / 2.0).sin(), theta + w * h);
+        }
+        for pair in poses.chunks(10).collect::<Vec<_>>().windows(2) {
+            let commanded = pair[0].iter().map(|(_, omega)| omega * h).sum();
+            id.fit(&Displacement { from: pair[0][0].0, to: pair[1][0].0, commanded, duration: 10.0 * h });
+        }
+        let (c_fit, g_fit) = id.estimates();
+        assert!((c_fit - c).abs() < 1e-3 && (g_fit - g).abs() < 1e-3, "c = {c_fit}, g = {g_fit}");
+        assert_eq!(id.turning(), Turning { offset: c_fit, gain: g_fit });
     }
 
     #[test]

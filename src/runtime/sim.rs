@@ -204,7 +204,10 @@ pub fn run(scenario: &Scenario) -> Result<Outcome, Error> {
             sampler.commit(&scenario.sensor, t, motion.pose, reading);
             motion = scenario.plant.step(motion, t, h, command, scenario.push_at(t));
             regulator.advance(&tracking, h);
-            estimator.predict(command, h);
+            if let Some(measured) = estimator.sampled() {
+                regulator.identify(&measured);
+            }
+            estimator.predict(command, h, regulator.turning());
         }
     }
     let summary = Summary { replans: replans.len(), ..summarize(scenario, &config, &regulator, &trajectory) };
