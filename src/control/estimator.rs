@@ -238,6 +238,7 @@ impl Estimator {
 
     /// The motion between the last two samples used, when this communication point's
     /// observation used the second: the identification's data (`Regulator::identify`).
+    #[inline]
     pub fn sampled(&self) -> Option<Displacement> {
         match &self.mode {
             Mode::Exact(_) => None,

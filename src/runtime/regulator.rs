@@ -393,7 +393,7 @@ impl Regulator {
     }
 
     fn replan_attempt(&self, config: &Config, t: f64, pose: &Pose) -> Option<Attempt> {
-        let identified = self.identifier.map(|i| i.offset()).filter(|c| (c - self.offset).abs() > MIN_OFFSET);
+        let identified = self.identifier.as_ref().map(|i| i.offset()).filter(|c| (c - self.offset).abs() > MIN_OFFSET);
         if config.replan.is_off() && identified.is_none() {
             return None;
         }
@@ -596,7 +596,7 @@ impl Regulator {
                 Command { v: hold.v - TERMINAL_RATE * along, omega: hold.omega - TERMINAL_RATE * heading }
             }
         };
-        if let Some(g) = self.identifier.and_then(|i| i.gain()) {
+        if let Some(g) = self.identifier.as_ref().and_then(|i| i.gain()) {
             w.omega /= g;
         }
         match self.limits.any() {
@@ -696,13 +696,14 @@ impl Regulator {
     /// The identification's fits as they stand (`Identifier::estimates`): the
     /// turning-point offset c (m) and the omega gain g; (0, 1) with it off.
     pub fn identified(&self) -> (f64, f64) {
-        self.identifier.map_or((0.0, 1.0), |i| i.estimates())
+        self.identifier.as_ref().map_or((0.0, 1.0), |i| i.estimates())
     }
 
     /// The vehicle as identified and used (`Identifier::turning`), which the estimator
     /// predicts with; the unicycle with identification off.
+    #[inline]
     pub fn turning(&self) -> Turning {
-        self.identifier.map_or(Turning::UNICYCLE, |i| i.turning())
+        self.identifier.as_ref().map_or(Turning::UNICYCLE, |i| i.turning())
     }
 
     /// The point that must end on the goal position: z, or the axle centre.

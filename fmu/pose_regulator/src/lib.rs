@@ -64,7 +64,6 @@ struct Outputs {
     command: Command,
     /// `None` before a plan exists: the reference and z are then on the robot.
     tracking: Option<Tracking>,
-    theta_error: f64,
     chosen: Chosen,
     /// The pose tracked with (the inputs themselves unless `pose_*` say otherwise) and
     /// the estimated disturbances (d1 m/s, d2 rad/s).
@@ -72,6 +71,18 @@ struct Outputs {
     disturbance: (f64, f64),
     /// The identification's fits: turning-point offset (m) and omega gain.
     identified: (f64, f64),
+}
+
+impl Outputs {
+    /// The outputs at `time` from `estimate` with its `disturbance`, written in place (the
+    /// macro step's hot path: no copy of the whole).
+    fn track(&mut self, regulator: &Regulator, chosen: Chosen, time: f64, estimate: Pose, disturbance: (f64, f64)) {
+        let tracking = regulator.track_estimated(time, &estimate, Some(disturbance));
+        self.command = regulator.command(&tracking);
+        self.tracking = Some(tracking);
+        (self.chosen, self.estimate, self.disturbance) = (chosen, estimate, disturbance);
+        self.identified = regulator.identified();
+    }
 }
 
 /// A plan, the pose it was made from and the outputs that describe it.
@@ -237,35 +248,9 @@ impl PoseRegulator {
         }
     }
 
-    /// The outputs at `time` from `estimate` with its `disturbance`.
-    fn outputs(
-        &self,
-        regulator: &Regulator,
-        chosen: Chosen,
-        time: f64,
-        estimate: Pose,
-        disturbance: (f64, f64),
-    ) -> Outputs {
-        let tracking = regulator.track_estimated(time, &estimate, Some(disturbance));
-        Outputs {
-            command: regulator.command(&tracking),
-            tracking: Some(tracking),
-            theta_error: wrap(self.pose.theta - self.config.goal.theta),
-            chosen,
-            estimate,
-            disturbance,
-            identified: regulator.identified(),
-        }
-    }
-
     /// Before a plan exists: no motion, the reference on the robot.
     fn placeholder(&self) -> Outputs {
-        Outputs {
-            theta_error: wrap(self.pose.theta - self.config.goal.theta),
-            estimate: self.pose,
-            identified: (0.0, 1.0),
-            ..Outputs::default()
-        }
+        Outputs { estimate: self.pose, identified: (0.0, 1.0), ..Outputs::default() }
     }
 
     /// The `clearance` output: of the robot's circle at the estimate, NO_OBSTACLE without
@@ -331,7 +316,8 @@ impl Model for PoseRegulator {
                 .real_output("m", |m: &Self| m.out.tracking.as_ref().map_or(0.0, |t| t.sample.e.y))
                 .feedthrough(),
             V::output("theta_error", "Wrapped heading error theta - theta_goal")
-                .real_output("rad", |m: &Self| m.out.theta_error)
+                // computed when read: it is rarely connected
+                .real_output("rad", |m: &Self| wrap(m.pose.theta - m.config.goal.theta))
                 .display_unit("deg")
                 .feedthrough(),
             V::output(
@@ -418,7 +404,7 @@ impl Model for PoseRegulator {
     }
 
     fn calculate(&mut self, time: f64, phase: Phase, log: &mut Log) -> Outcome<Problem> {
-        self.out = match phase {
+        match phase {
             Phase::Simulation => {
                 let why = match (&self.planned, self.steps) {
                     (None, 0) => Some("at the first communication point"),
@@ -458,19 +444,19 @@ impl Model for PoseRegulator {
                 self.pending = why.is_none().then(|| self.replan_due(time, estimate)).flatten();
                 match self.pending.as_deref().map(|(_, next)| next).or(self.planned.as_ref()) {
                     Some(planned) => {
-                        self.outputs(&planned.regulator, planned.chosen, time, estimate, self.estimator.disturbance())
+                        self.out.track(&planned.regulator, planned.chosen, time, estimate, self.estimator.disturbance())
                     }
-                    None => self.placeholder(),
+                    None => self.out = self.placeholder(),
                 }
             }
             Phase::Initialization => match self.plan(time) {
-                Ok(trial) => self.outputs(&trial, Chosen::of(&trial), time, self.pose, (0.0, 0.0)),
+                Ok(trial) => self.out.track(&trial, Chosen::of(&trial), time, self.pose, (0.0, 0.0)),
                 Err(e) => {
                     log.warning(format_args!("outputs hold still until the pose inputs allow a plan: {e}"));
-                    self.placeholder()
+                    self.out = self.placeholder();
                 }
             },
-        };
+        }
         if let Some(t) = self.out.tracking.as_ref().filter(|t| t.clipped) {
             log.warning(format_args!(
                 "at t = {time} s the controlled point is {:.3e} m from the reference: the correction is clipped \
