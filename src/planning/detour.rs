@@ -5,7 +5,7 @@
 use crate::numerics::geometry::{n, u, wrap, Pose};
 use crate::planning::course::Obstacle;
 use crate::planning::error::Error;
-use crate::planning::obstacles::{clearance, nearest, segment_clearance, Surroundings, MARGIN};
+use crate::planning::obstacles::{clearance, nearest, over, segment_clearance, Surroundings, MARGIN};
 use crate::planning::options::{Options, Request, Target};
 use crate::planning::planner::{plan, plan_along, plan_along_clear_of, plan_clear_of, Plan, ALONG};
 use std::f64::consts::TAU;
@@ -135,11 +135,6 @@ pub fn legs_among(
         return Err(Error::UnsteadyRoute { index, obstacle, pivot: request.l / SHARP });
     }
     Ok(search.retimed(request, route))
-}
-
-/// The obstacle (index) that the robot's circle at `pose` overlaps, if any.
-pub fn over(pose: &Pose, obstacles: &[Obstacle], robot_radius: f64) -> Option<usize> {
-    nearest(pose.position(), obstacles, robot_radius).filter(|n| n.1 <= 0.0).map(|n| n.0)
 }
 
 /// A route: the legs' requests and plans, in order.

@@ -2,9 +2,9 @@
 //! obstacles: the clearance of a position, and the check of a candidate path that the
 //! planner drops colliding candidates with (docs/future_work.md, Obstacles).
 
-use crate::numerics::geometry::Vec2;
+use crate::numerics::geometry::{Pose, Vec2};
 use crate::numerics::math;
-use crate::planning::course::Obstacle;
+use crate::planning::course::{Course, Obstacle};
 use crate::planning::path::Curve;
 
 /// The clearance (m) a planned axle path keeps from every obstacle beyond the robot's
@@ -46,6 +46,11 @@ pub fn nearest(position: Vec2, obstacles: &[Obstacle], robot_radius: f64) -> Opt
     obstacles.iter().map(|o| gap(position, o, robot_radius)).enumerate().min_by(|a, b| a.1.total_cmp(&b.1))
 }
 
+/// The obstacle (index) that the robot's circle at `pose` overlaps, if any.
+pub fn over(pose: &Pose, obstacles: &[Obstacle], robot_radius: f64) -> Option<usize> {
+    nearest(pose.position(), obstacles, robot_radius).filter(|n| n.1 <= 0.0).map(|n| n.0)
+}
+
 /// The distance (m) from the robot's circle at `position` (its axle centre) to the
 /// nearest obstacle: negative where they overlap, +inf with no obstacle.
 pub fn clearance(position: Vec2, obstacles: &[Obstacle], robot_radius: f64) -> f64 {
@@ -76,6 +81,11 @@ pub struct Surroundings<'a> {
 impl Surroundings<'_> {
     /// No obstacle: every path is free.
     pub const NONE: Surroundings<'static> = Surroundings { obstacles: &[], robot_radius: 0.0 };
+
+    /// The obstacles of `course` and its robot's radius.
+    pub fn of(course: &Course) -> Surroundings<'_> {
+        Surroundings { obstacles: &course.obstacles, robot_radius: course.robot_radius }
+    }
 
     /// The first obstacle (index) that the path `origin + curve(sigma)` brings within its
     /// required clearance, for a robot whose axle centre is within `inflation` (m) of

@@ -10,9 +10,8 @@ use crate::control::sample::Sample;
 use crate::numerics::geometry::{frame, wrap, Direction, Pose, Vec2};
 use crate::planning::candidate::Assessed;
 use crate::planning::course::Course;
-use crate::planning::detour::over;
 use crate::planning::error::Error;
-use crate::planning::obstacles::Surroundings;
+use crate::planning::obstacles::{over, Surroundings};
 use crate::planning::options::{DirectionMode, Follower, Options, PlannerKind, Request, Target};
 use crate::planning::planner::{plan_along_clear_of, plan_continuing_clear_of, replan_clear_of, Plan};
 use crate::planning::reference::{Reference, Shape};
@@ -435,9 +434,7 @@ impl Regulator {
         request.goal = goal.moved_back(offset);
         request.tau = arrival - t;
         request.options.direction_mode = forced(path.spec.pass);
-        let Course { obstacles, robot_radius, .. } = &config.course;
-        let among = Surroundings { obstacles, robot_radius: *robot_radius };
-        let plan = replan_clear_of(&request, path, &reference.continuation(t), &among);
+        let plan = replan_clear_of(&request, path, &reference.continuation(t), &Surroundings::of(&config.course));
         Some(Attempt { t, cause, error: e, offset, plan })
     }
 
@@ -470,9 +467,9 @@ impl Regulator {
     /// `Error::GoalChange` naming the change; the regulator is then unchanged.
     pub fn retarget(&mut self, config: &Config, t: f64, pose: &Pose) -> Result<Option<Plan>, Error> {
         let changed = |error| Error::GoalChange { t, error: Box::new(error) };
-        let Course { obstacles, robot_radius, .. } = &config.course;
-        if let Some(index) = over(&config.goal, obstacles, *robot_radius) {
-            return Err(changed(Error::OverGoal { index, obstacle: obstacles[index] }));
+        let among = Surroundings::of(&config.course);
+        if let Some(index) = over(&config.goal, among.obstacles, among.robot_radius) {
+            return Err(changed(Error::OverGoal { index, obstacle: among.obstacles[index] }));
         }
         let Guide::Route(legs) = &mut self.guide else {
             self.guide = Guide::Goal(config.goal);
@@ -489,7 +486,6 @@ impl Regulator {
         if arrival.is_nan() || arrival - from < least {
             return Err(changed(Error::ArrivalTooSoon { arrival, from, least }));
         }
-        let among = Surroundings { obstacles, robot_radius: *robot_radius };
         let mut request = config.request(start, from);
         (request.goal, request.tau) = (goal, arrival - from);
         let plan = match running {
