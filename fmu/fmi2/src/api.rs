@@ -44,9 +44,10 @@ unsafe fn call<M: Model>(
 ) -> fmi2Status {
     // SAFETY: a non-null component is an instance of this model (the safety contract).
     let Some(instance) = (unsafe { (c as *mut Instance<M>).as_mut() }) else { return fmi2Error };
-    let name = function.name();
+    let name = || function.name();
     if instance.now.state == State::Fatal {
-        instance.emit(Category::Fatal, format_args!("{name}: the instance is unusable after a fatal error; free it"));
+        instance
+            .emit(Category::Fatal, format_args!("{}: the instance is unusable after a fatal error; free it", name()));
         return fmi2Fatal;
     }
     let outcome = if function.allowed_in(instance.now.state) {
@@ -63,12 +64,12 @@ unsafe fn call<M: Model>(
                 Severity::Fatal => (Category::Fatal, State::Fatal, fmi2Fatal),
             };
             instance.now.state = state;
-            instance.emit(category, format_args!("{name}: {}", refusal.message));
+            instance.emit(category, format_args!("{}: {}", name(), refusal.message));
             status
         }
         Err(payload) => {
             instance.now.state = State::Fatal;
-            instance.emit(Category::Fatal, format_args!("{name}: internal error: {}", panic_text(&*payload)));
+            instance.emit(Category::Fatal, format_args!("{}: internal error: {}", name(), panic_text(&*payload)));
             fmi2Fatal
         }
     }

@@ -354,15 +354,21 @@ impl<M: Model> Instance<M> {
     }
 
     /// Recalculates the outputs if anything they depend on changed (a set, a step).
+    /// Inline: most calls find nothing to do (a step's second read, the step after a read).
+    #[inline]
     fn refresh(&mut self) -> Outcome {
+        match self.now.dirty {
+            true => self.recalculate(),
+            false => Ok(fmi2OK),
+        }
+    }
+
+    fn recalculate(&mut self) -> Outcome {
         let phase = match self.now.state {
             State::InitializationMode => Phase::Initialization,
             State::StepComplete => Phase::Simulation,
             _ => return Ok(fmi2OK), // terminated or failed: the last values stand
         };
-        if !self.now.dirty {
-            return Ok(fmi2OK);
-        }
         let time = self.now.time;
         let told = if self.now.tuned.is_empty() { fmi2OK } else { self.tell_tuned(time)? };
         let status = self.with_log(|m, log| m.calculate(time, phase, log))?;
@@ -445,15 +451,42 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Writes variables of type `T` through their setters, which may refuse a value.
+    /// Writes variables of type `T` through their setters, which may refuse a value. The
+    /// common case, an admissible value for an input or for a parameter before stepping
+    /// (nothing to record), goes straight to the setter: the pose and command inputs are
+    /// set at every step. Anything else takes the checked path from there on, which
+    /// names the problem or records the tuning.
     fn write<T: Scalar<M>>(&mut self, vrs: &[fmi2ValueReference], values: &[T]) -> Outcome {
+        let stepping = self.now.state == State::StepComplete;
+        let Instance { definition, now, .. } = self;
+        for (i, (&vr, &value)) in vrs.iter().zip(values).enumerate() {
+            let direct = definition.table.get(vr as usize).filter(|v| match v.role {
+                Role::Input => value.admissible(),
+                Role::Parameter { .. } => !stepping && value.admissible(),
+                Role::Output { .. } => false,
+            });
+            let Some((v, set)) = direct.and_then(|v| Some((v, T::setter(&v.access)?))) else {
+                return self.write_checked(&vrs[i..], &values[i..]);
+            };
+            set(&mut now.model, value).map_err(|e| Self::refused(v, e))?;
+            now.dirty = true;
+        }
+        Ok(fmi2OK)
+    }
+
+    fn write_checked<T: Scalar<M>>(&mut self, vrs: &[fmi2ValueReference], values: &[T]) -> Outcome {
         self.write_each(vrs, values.iter().copied(), |v, vr, model, value: T| {
             let set = T::setter(&v.access).ok_or_else(|| Self::mismatch(v, vr, T::NAME))?;
             if !value.admissible() {
                 return Err(format!("'{}': {value} is not a finite number", v.name));
             }
-            set(model, value).map_err(|e| format!("'{}': {e}", v.name))
+            set(model, value).map_err(|e| Self::refused(v, e))
         })
+    }
+
+    #[cold]
+    fn refused(v: &Variable<M>, e: M::Error) -> String {
+        format!("'{}': {e}", v.name)
     }
 
     /// Writes String variables from the importer's texts (or why one is unreadable: a
@@ -462,7 +495,7 @@ impl<M: Model> Instance<M> {
         self.write_each(vrs, texts, |v, vr, model, text| {
             let Access::String { set: Some(set), .. } = &v.access else { return Err(Self::mismatch(v, vr, "String")) };
             let text = text.as_deref().map_err(|why| format!("'{}': the text is {why}", v.name))?;
-            set(model, text).map_err(|e| format!("'{}': {e}", v.name))
+            set(model, text).map_err(|e| Self::refused(v, e))
         })
     }
 
@@ -509,11 +542,9 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Outcome {
-        if !(h > 0.0 && h.is_finite()) {
-            return Err(format!("communication step size {h} must be a positive finite number").into());
-        }
-        if !(t.is_finite() && (t + h).is_finite()) {
-            return Err(format!("communication point {t} with step {h} is not a finite time").into());
+        // comparisons, each false for a NaN: h > 0 and t + h finite make h finite
+        if !(h > 0.0 && (t + h).abs() < f64::INFINITY && t.abs() < f64::INFINITY) {
+            return Err(Self::bad_step(t, h).into());
         }
         if !close(t, self.now.time) {
             return Err(format!("communication point {t} is not the instance's time {}", self.now.time).into());
@@ -535,6 +566,14 @@ impl<M: Model> Instance<M> {
         self.now.time = steps.map_or(t + h, |n| self.now.start_time + n as f64 * h);
         self.now.dirty = true;
         Ok(calculated.max(stepped))
+    }
+
+    #[cold]
+    fn bad_step(t: f64, h: f64) -> String {
+        match h > 0.0 && h.is_finite() {
+            false => format!("communication step size {h} must be a positive finite number"),
+            true => format!("communication point {t} with step {h} is not a finite time"),
+        }
     }
 
     pub fn time(&self) -> f64 {

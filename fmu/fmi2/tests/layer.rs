@@ -751,3 +751,29 @@ fn the_description_declares_texts_and_tunable_parameters() {
     assert!(xml.contains(r#"<ScalarVariable name="note" valueReference="7" description="a tunable text" causality="parameter" variability="tunable" initial="exact">"#));
     assert!(xml.contains(r#"<ScalarVariable name="offset" valueReference="8" description="added to y" causality="parameter" variability="tunable" initial="exact">"#));
 }
+
+#[test]
+fn values_are_set_in_turn_until_one_is_refused() {
+    let mut rec = Recorder::default();
+    let cb = callbacks(&mut rec);
+    unsafe {
+        let c = initialized(&cb, true);
+        // an input then a tunable parameter, while stepping: the tuning is recorded
+        assert_eq!(api::set_real::<Toy>(c, [2, OFFSET].as_ptr(), 2, [4.0, 1.0].as_ptr()), fmi2OK);
+        assert_eq!(get_real(c, 3), (fmi2OK, 9.0), "y = 2 * 4 + 1");
+        assert!(rec.contains(fmi2OK, "logEvents", r#"tuned ["offset"]"#), "{:?}", rec.messages);
+        // an input then a fixed parameter: the input is set, the parameter refused by name
+        assert_eq!(api::set_real::<Toy>(c, [2, 0].as_ptr(), 2, [5.0, 3.0].as_ptr()), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "fmi2SetReal: parameter 'gain' is fixed"));
+        api::reset::<Toy>(c);
+        initialize(c);
+        // a good input, then a NaN for it, then an output
+        assert_eq!(api::set_real::<Toy>(c, [2, 2].as_ptr(), 2, [1.0, f64::NAN].as_ptr()), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "fmi2SetReal: 'u': NaN is not a finite number"));
+        api::reset::<Toy>(c);
+        initialize(c);
+        assert_eq!(api::set_real::<Toy>(c, [2, 3].as_ptr(), 2, [1.0, 1.0].as_ptr()), fmi2Error);
+        assert!(rec.contains(fmi2Error, "logStatusError", "fmi2SetReal: 'y' is an output: it cannot be set"));
+        api::free_instance::<Toy>(c);
+    }
+}

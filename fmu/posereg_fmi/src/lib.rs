@@ -75,7 +75,7 @@ where
                         set(part_mut(m), v);
                         Ok(())
                     }
-                    false => Ok(p.set_real(part_mut(m), v)?), // refused, with the core's error
+                    false => refuse(p, part_mut(m), v),
                 };
                 let variable = declared.real_checked(unit, move |m| get(part(m)), checked).bounds(min, max);
                 match display_unit {
@@ -101,4 +101,12 @@ where
             _ => variable,
         }
     })
+}
+
+/// The core's error for a value the rule refuses: out of line, so that the setters'
+/// common path stays short.
+#[cold]
+#[inline(never)]
+fn refuse<S, E: From<posereg::Error>>(p: &Param<S>, part: &mut S, v: f64) -> Result<(), E> {
+    Ok(p.set_real(part, v)?)
 }
