@@ -75,9 +75,11 @@ impl Rule {
     /// An obstacle's radius (m).
     pub const OBSTACLE_RADIUS: Rule = Rule { min: 0.0, max: 1e6, min_open: true, max_open: false, or_zero: false };
 
+    /// Short-circuit: a value strictly inside costs two comparisons (pose inputs are
+    /// checked at every step).
     pub fn admits(self, value: f64) -> bool {
-        let above = if self.min_open { value > self.min } else { value >= self.min };
-        let below = if self.max_open { value < self.max } else { value <= self.max };
+        let above = value > self.min || (!self.min_open && value == self.min);
+        let below = value < self.max || (!self.max_open && value == self.max);
         (above && below) || (self.or_zero && value == 0.0) // false for NaN
     }
 
@@ -122,5 +124,27 @@ pub fn number(x: f64) -> String {
         // rounded to 10 digits, so that 90 deg reads 90 after the conversion from rad
         let rounded = format!("{x:.10}");
         rounded.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounds_admit_as_they_read() {
+        for rule in [Rule::POSITION, Rule::ARRIVAL, Rule::FRACTION, Rule::PROBABILITY, Rule::STEP] {
+            let (lo, hi) = (rule.min, rule.max);
+            assert_eq!(rule.admits(lo), !rule.min_open || (rule.or_zero && lo == 0.0), "{rule:?} at its min");
+            assert_eq!(rule.admits(hi), !rule.max_open, "{rule:?} at its max");
+            assert!(rule.admits(0.5 * (lo + hi)), "{rule:?} inside");
+            assert!(!rule.admits(hi.next_up()), "{rule:?} above its max");
+            assert_eq!(rule.admits(lo.next_down()), rule.or_zero && lo.next_down() == 0.0, "{rule:?} below its min");
+            assert!(rule.admits(lo.next_up()) && rule.admits(hi.next_down()), "{rule:?} just inside");
+            assert_eq!(rule.admits(0.0), rule.or_zero || (lo < 0.0 && hi > 0.0) || (lo == 0.0 && !rule.min_open));
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                assert!(!rule.admits(bad), "{rule:?} admits {bad}");
+            }
+        }
     }
 }
