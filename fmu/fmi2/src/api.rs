@@ -36,7 +36,8 @@ fn panic_text(payload: &(dyn Any + Send)) -> String {
 }
 
 /// Runs `f` on the instance behind `c` if the state table allows `function`,
-/// containing panics and recording failures.
+/// containing panics and recording failures. The common path, an allowed call that
+/// succeeds, is all that is inline: every macro step makes several of these calls.
 unsafe fn call<M: Model>(
     c: fmi2Component,
     function: Function,
@@ -44,18 +45,38 @@ unsafe fn call<M: Model>(
 ) -> fmi2Status {
     // SAFETY: a non-null component is an instance of this model (the safety contract).
     let Some(instance) = (unsafe { (c as *mut Instance<M>).as_mut() }) else { return fmi2Error };
-    let name = || function.name();
+    if !function.allowed_in(instance.now.state) {
+        return not_allowed(instance, function);
+    }
+    match catch_unwind(AssertUnwindSafe(|| f(&mut *instance))) {
+        Ok(Ok(status)) => status,
+        failed => failure(instance, function, failed),
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn not_allowed<M: Model>(instance: &mut Instance<M>, function: Function) -> fmi2Status {
+    let name = function.name();
     if instance.now.state == State::Fatal {
-        instance
-            .emit(Category::Fatal, format_args!("{}: the instance is unusable after a fatal error; free it", name()));
+        instance.emit(Category::Fatal, format_args!("{name}: the instance is unusable after a fatal error; free it"));
         return fmi2Fatal;
     }
-    let outcome = if function.allowed_in(instance.now.state) {
-        catch_unwind(AssertUnwindSafe(|| f(&mut *instance)))
-    } else {
-        Ok(Err(format!("illegal call sequence: not allowed in state {:?}", instance.now.state).into()))
-    };
-    match outcome {
+    let refusal = format!("illegal call sequence: not allowed in state {:?}", instance.now.state).into();
+    failure(instance, function, Ok(Err(refusal)))
+}
+
+/// Records a refused call (its severity decides the status and the next state) or a
+/// caught panic (the instance becomes unusable), and logs why.
+#[cold]
+#[inline(never)]
+fn failure<M: Model>(
+    instance: &mut Instance<M>,
+    function: Function,
+    failed: Result<Outcome, Box<dyn Any + Send>>,
+) -> fmi2Status {
+    let name = function.name();
+    match failed {
         Ok(Ok(status)) => status,
         Ok(Err(refusal)) => {
             let (category, state, status) = match refusal.severity {
@@ -64,12 +85,12 @@ unsafe fn call<M: Model>(
                 Severity::Fatal => (Category::Fatal, State::Fatal, fmi2Fatal),
             };
             instance.now.state = state;
-            instance.emit(category, format_args!("{}: {}", name(), refusal.message));
+            instance.emit(category, format_args!("{name}: {}", refusal.message));
             status
         }
         Err(payload) => {
             instance.now.state = State::Fatal;
-            instance.emit(Category::Fatal, format_args!("{}: internal error: {}", name(), panic_text(&*payload)));
+            instance.emit(Category::Fatal, format_args!("{name}: internal error: {}", panic_text(&*payload)));
             fmi2Fatal
         }
     }
@@ -79,16 +100,21 @@ unsafe fn call<M: Model>(
 unsafe fn slice<'a, T>(p: *const T, n: usize) -> Result<&'a [T], String> {
     match (n, p.is_null()) {
         (0, _) => Ok(&[]),
-        (_, true) => Err(format!("an array of {n} elements is a null pointer")),
+        (_, true) => Err(null_array(n)),
         // SAFETY: non-null and, by the safety contract, n elements long.
         _ => Ok(unsafe { std::slice::from_raw_parts(p, n) }),
     }
 }
 
+#[cold]
+fn null_array(n: usize) -> String {
+    format!("an array of {n} elements is a null pointer")
+}
+
 unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Result<&'a mut [T], String> {
     match (n, p.is_null()) {
         (0, _) => Ok(&mut []),
-        (_, true) => Err(format!("an array of {n} elements is a null pointer")),
+        (_, true) => Err(null_array(n)),
         // SAFETY: non-null and, by the safety contract, n writable elements long.
         _ => Ok(unsafe { std::slice::from_raw_parts_mut(p, n) }),
     }
