@@ -264,8 +264,13 @@ fn settable<M: Model>(v: &Variable<M>, state: State) -> Result<(), String> {
 fn out_of_range<M: Model, T: Scalar<M>>(v: &Variable<M>, value: T) -> Result<(), String> {
     match value.admissible() {
         true => Ok(()),
-        false => Err(format!("'{}' would be {value}: the model left its admitted range", v.name)),
+        false => Err(left_range(v, value)),
     }
+}
+
+#[cold]
+fn left_range<M: Model, T: Scalar<M>>(v: &Variable<M>, value: T) -> String {
+    format!("'{}' would be {value}: the model left its admitted range", v.name)
 }
 
 /// A model failure as the layer reports it.
@@ -400,9 +405,15 @@ impl<M: Model> Instance<M> {
     /// The variable of a value reference (in a definition the caller holds while it
     /// changes the model).
     fn variable(definition: &Definition<M>, vr: fmi2ValueReference) -> Result<&Variable<M>, String> {
-        definition.table.get(vr as usize).ok_or_else(|| format!("no variable has value reference {vr}"))
+        definition.table.get(vr as usize).ok_or_else(|| Self::no_variable(vr))
     }
 
+    #[cold]
+    fn no_variable(vr: fmi2ValueReference) -> String {
+        format!("no variable has value reference {vr}")
+    }
+
+    #[cold]
     fn mismatch(v: &Variable<M>, vr: fmi2ValueReference, wanted: &str) -> String {
         format!("value reference {vr} is {} '{}', not a {wanted} variable", v.type_name(), v.name)
     }
@@ -547,11 +558,11 @@ impl<M: Model> Instance<M> {
             return Err(Self::bad_step(t, h).into());
         }
         if !close(t, self.now.time) {
-            return Err(format!("communication point {t} is not the instance's time {}", self.now.time).into());
+            return Err(self.off_time(t).into());
         }
         if let Some(stop) = self.now.stop_time {
             if t + h > stop && !close(t + h, stop) {
-                return Err(format!("a step to {} would pass the stop time {stop}", t + h).into());
+                return Err(Self::past_stop(t + h, stop).into());
             }
         }
         let calculated = self.refresh()?;
@@ -566,6 +577,16 @@ impl<M: Model> Instance<M> {
         self.now.time = steps.map_or(t + h, |n| self.now.start_time + n as f64 * h);
         self.now.dirty = true;
         Ok(calculated.max(stepped))
+    }
+
+    #[cold]
+    fn off_time(&self, t: f64) -> String {
+        format!("communication point {t} is not the instance's time {}", self.now.time)
+    }
+
+    #[cold]
+    fn past_stop(end: f64, stop: f64) -> String {
+        format!("a step to {end} would pass the stop time {stop}")
     }
 
     #[cold]
