@@ -27,8 +27,10 @@ use serde::{Deserialize, Serialize};
 pub const CELLS: usize = 128;
 /// The fraction of its share each limit's profile aims at: the bounds hold at the
 /// grid's nodes, and between them to second order in the cell's width (the peaks check
-/// confirms, tests/time_law.rs).
-pub const MARGIN: f64 = 0.99;
+/// confirms, tests/time_law.rs). 0.99 left too little: a path whose kappa_s changes
+/// fast within a cell went 0.1 % over alpha's share between nodes (found by the
+/// property test); with 0.98, 6000 random cases keep within.
+pub const MARGIN: f64 = 0.98;
 /// The largest speed (m/s) of a profile no speed limit bounds: the largest limit the
 /// parameters admit, so that a profile of unchecked limits stays finite (the checked
 /// entry points refuse the shaped law without a limit on the speed along the path).
