@@ -387,3 +387,27 @@ fn the_motion_between_the_samples_used_is_handed_on() {
         assert!((m.duration - spec.period).abs() < 1e-9 && (m.commanded - w.omega * spec.period).abs() < 1e-9, "{m:?}");
     }
 }
+
+/// The end of the run with a noisy sensor (runtime::regulator `Settling`, `Shift`): a
+/// robot pushed sideways just before the arrival, too late for the slowing motion to
+/// correct, is left off the goal's line at rest, where a unicycle cannot move sideways;
+/// the terminal law's shift moves it back. The sensor is exact, the regulator told a
+/// motion capture's 1 mm and 0.1 deg at 100 Hz, so that the estimate has found the push
+/// when the shift is decided.
+#[test]
+fn the_terminal_law_shifts_a_lateral_offset_away() {
+    let mut scenario = Scenario::default();
+    scenario.config.estimator =
+        EstimatorSpec { sigma_xy: 0.001, sigma_theta: 0.1_f64.to_radians(), period: 0.01, latency: 0.0 };
+    // 1.5 mm sideways of the goal (0, 0, 0) in the last half second of motion
+    scenario.pushes.push(posereg::Push { start: 29.4, duration: 0.2, velocity: Vec2::new(0.0, 0.0075) });
+    let outcome = run(&scenario).unwrap();
+    let at = |t: f64| outcome.trajectory.iter().find(|r| (r.t - t).abs() < 1e-6).unwrap();
+    // at the arrival and when the shift is decided the robot is still off the line
+    let (arrival, decided) = (at(30.0), at(30.5));
+    assert!(arrival.pose.y > 1e-3 && decided.pose.y > 1e-3, "{} {}", arrival.pose.y, decided.pose.y);
+    assert!(decided.estimate.y > 1e-3, "the estimate has found the push: {}", decided.estimate.y);
+    let end = outcome.summary.end;
+    // 1.5 mm without the shift; what is left is the estimate's error when it was decided
+    assert!(end.axle < 0.5e-3 && end.heading.abs() < 0.1_f64.to_radians(), "{end:?}");
+}

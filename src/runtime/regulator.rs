@@ -8,6 +8,7 @@ use crate::control::estimator::EstimatorSpec;
 use crate::control::identification::{Displacement, Identification, Identifier, Turning, MIN_OFFSET};
 use crate::control::sample::Sample;
 use crate::numerics::geometry::{frame, wrap, Direction, Pose, Vec2};
+use crate::numerics::math;
 use crate::planning::candidate::Assessed;
 use crate::planning::course::Course;
 use crate::planning::error::Error;
@@ -194,6 +195,73 @@ pub struct Settling {
     /// The commands that cancel the disturbances: -(d1, d2) as estimated, or the
     /// tracker's own estimate (its commands at e = 0, z_d' = 0).
     pub hold: Command,
+    /// The sideways shift under way or decided at this point (`Shift`), which `along`
+    /// and `heading` are measured from; the step keeps a new one.
+    pub shift: Option<Shift>,
+}
+
+/// A sideways shift of the terminal law: a unicycle at rest cannot move sideways, and
+/// the lateral offset the tracker leaves at the end is the position estimate's lateral
+/// error when the motion became too slow to correct it (the estimate converges later,
+/// at rest, on more samples). SHIFT_AFTER after the arrival the terminal law reads the
+/// regulated point's lateral offset from the goal, n(theta_goal).(point - goal), and if
+/// it is beyond SHIFT_LEAST sigma_xy removes it by one period of the sinusoidal steering
+/// of nonholonomic motion planning: over SHIFT_DURATION, with u = 2 pi (t - start) /
+/// SHIFT_DURATION, the reference heading theta_goal + SHIFT_TURN sin u and the along
+/// offset amplitude (1 - cos u), driven by v = amplitude u' sin u. Along and heading
+/// come back to 0, and the axle moves sideways by amplitude 2 pi J1(SHIFT_TURN)
+/// (`SHIFT_GAIN`; J1 the Bessel function: the integral of sin u sin(SHIFT_TURN sin u)
+/// over a period) and not at all along the goal's heading. The terminal law tracks the
+/// reference's along offset and heading (the feed-forward plus its correction at
+/// TERMINAL_RATE); the sideways motion is the reference's, open loop. One shift a run,
+/// decided once (a goal change allows another); only where the axle is regulated (the
+/// heading-exact planner, the paper's planner with `Target::Axle`): a controlled point
+/// ahead of the axle moves sideways as the robot turns.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Shift {
+    /// When it starts (s).
+    pub start: f64,
+    /// Its along amplitude (m), signed: forward first if positive; 0: no shift (the
+    /// offset read was within SHIFT_LEAST sigma_xy).
+    pub amplitude: f64,
+}
+
+/// How long after the arrival the shift's offset is read (s): the estimate has
+/// SHIFT_AFTER of samples at rest more.
+pub const SHIFT_AFTER: f64 = 0.5;
+/// The shift's duration (s).
+pub const SHIFT_DURATION: f64 = 1.0;
+/// The shift's heading amplitude (rad): a 5 mm shift goes 16 mm out and back, at up to
+/// 0.1 m/s and 0.63 rad/s.
+pub const SHIFT_TURN: f64 = 0.1;
+/// 2 pi J1(SHIFT_TURN): the sideways shift per metre of along amplitude.
+pub const SHIFT_GAIN: f64 = 0.313_766_729_867_813_8;
+/// The least lateral offset shifted, and the most (larger ones are shifted by this),
+/// in position standard deviations sigma_xy: the estimate's own lateral error at rest
+/// is up to about 0.3 sigma_xy (GPS + compass on the vehicle table), and shifting an
+/// offset it cannot resolve is as likely to add to it as to remove it.
+pub const SHIFT_LEAST: f64 = 0.25;
+pub const SHIFT_MOST: f64 = 2.0;
+
+impl Shift {
+    /// The shift that moves the regulated point `lateral` (m) back to the goal's line,
+    /// starting at `t` (within `most`; amplitude 0 for `lateral` 0).
+    fn removing(lateral: f64, t: f64, most: f64) -> Shift {
+        Shift { start: t, amplitude: -lateral.clamp(-most, most) / SHIFT_GAIN }
+    }
+
+    /// At `t`: the reference's along offset (m) from the goal and heading offset (rad)
+    /// from the goal's heading, and its commands; all 0 outside the shift.
+    fn at(&self, t: f64) -> (f64, f64, Command) {
+        let r = (t - self.start) / SHIFT_DURATION;
+        if !(0.0..1.0).contains(&r) {
+            return (0.0, 0.0, Command::default());
+        }
+        let rate = std::f64::consts::TAU / SHIFT_DURATION;
+        let (s, c) = math::sin_cos(std::f64::consts::TAU * r);
+        let command = Command { v: self.amplitude * rate * s, omega: SHIFT_TURN * rate * c };
+        (self.amplitude * (1.0 - c), SHIFT_TURN * s, command)
+    }
 }
 
 /// The terminal law's rate (1/s): the errors at the arrival fall to e^-4 in the 2 s
@@ -203,11 +271,14 @@ pub const TERMINAL_RATE: f64 = 2.0;
 /// distance, as estimated).
 pub const TERMINAL_REACH: f64 = 5.0;
 
-/// Where the terminal law applies: its goal, and the distance from it (m).
+/// Where the terminal law applies: its goal, and the distance from it (m); the least
+/// and the most lateral offset it shifts (m; `Shift`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 struct Terminal {
     goal: Pose,
     reach: f64,
+    least: f64,
+    most: f64,
 }
 
 /// One leg of the route: the reference it runs and its candidate (a replan replaces
@@ -295,6 +366,8 @@ pub struct Regulator {
     /// The turning-point offset c (m) the plan was made for: the pose and goal are moved
     /// c back along their headings (0: the reported point).
     offset: f64,
+    /// The terminal law's sideways shift, once decided (`Shift`).
+    shift: Option<Shift>,
     /// The run's start time t0 (s): a new goal's tau counts from it (`retarget`).
     start_time: f64,
 }
@@ -341,14 +414,17 @@ impl Regulator {
             previous: None,
             planned_at: first.map_or(0.0, |p| p.reference.t0),
             terminal: {
-                let reach = TERMINAL_REACH * config.estimator.sigma_xy;
+                let sigma = config.estimator.sigma_xy;
+                let reach = TERMINAL_REACH * sigma;
                 let applies = config.controller.steers_virtual_point() && reach > 0.0;
-                applies.then_some(Terminal { goal: config.goal, reach })
+                let (least, most) = (SHIFT_LEAST * sigma, SHIFT_MOST * sigma);
+                applies.then_some(Terminal { goal: config.goal, reach, least, most })
             },
             identifier: (config.identify == Identification::On && config.planner.kind == PlannerKind::HeadingExact)
                 .then(Identifier::default),
             sampled: !config.estimator.is_exact(),
             offset: 0.0,
+            shift: None,
             start_time: t0,
         }
     }
@@ -508,6 +584,7 @@ impl Regulator {
         if let Some(terminal) = self.terminal.as_mut() {
             terminal.goal = config.goal;
         }
+        self.shift = None;
         self.planned_at = t;
         Ok(Some(plan))
     }
@@ -562,20 +639,43 @@ impl Regulator {
         direction: Direction,
         disturbance: Option<(f64, f64)>,
     ) -> Option<Settling> {
-        let Terminal { goal, reach } = self.terminal?;
+        let Terminal { goal, reach, least, most } = self.terminal?;
         // the final goal only: after the last leg's arrival
         let reference = &self.last_leg()?.reference;
+        let arrival = reference.t0 + reference.tau;
+        if t < arrival {
+            return None;
+        }
         let offset = self.regulated_point(pose) - goal.position();
+        let goal_axes = frame(goal.theta);
+        // decided once, at the first point near the goal SHIFT_AFTER after the arrival
+        // (amplitude 0: none); near is then measured from the shift's reference
+        let decided = self.shift.is_some();
+        let shift = self.shift.or_else(|| {
+            let lateral = goal_axes.1.dot(offset);
+            let due = t >= arrival + SHIFT_AFTER && self.target == Target::Axle;
+            let lateral = if lateral.abs() > least { lateral } else { 0.0 };
+            due.then(|| Shift::removing(lateral, t, most))
+        });
+        let (reference_along, reference_heading, feed) = shift.map_or((0.0, 0.0, Command::default()), |s| s.at(t));
+        let from_reference = offset - goal_axes.0 * reference_along;
         // a pose that is not finite is not near
-        let near = offset.norm() < reach;
-        if t < reference.t0 + reference.tau || !near {
+        let near = match decided {
+            true => from_reference.norm() < reach,
+            false => offset.norm() < reach,
+        };
+        if !near {
             return None;
         }
         let hold = match disturbance {
-            Some((d1, d2)) => Command { v: -d1, omega: -d2 },
-            None => self.output(direction, &Sample { e: Vec2::ZERO, z_d_dot: Vec2::ZERO, ..*sample }),
+            Some((d1, d2)) => Command { v: -d1 + feed.v, omega: -d2 + feed.omega },
+            None => {
+                let own = self.output(direction, &Sample { e: Vec2::ZERO, z_d_dot: Vec2::ZERO, ..*sample });
+                Command { v: own.v + feed.v, omega: own.omega + feed.omega }
+            }
         };
-        Some(Settling { along: sample.axes.0.dot(offset), heading: wrap(pose.theta - goal.theta), hold })
+        let along = sample.axes.0.dot(from_reference);
+        Some(Settling { along, heading: wrap(pose.theta - goal.theta - reference_heading), hold, shift })
     }
 
     /// Commands for the tracking state, within the limits; does not change the
@@ -588,7 +688,7 @@ impl Regulator {
     fn limited(&self, tracking: &Tracking) -> Limited {
         let mut w = match tracking.terminal {
             None => self.output(tracking.direction, &tracking.sample),
-            Some(Settling { along, heading, hold }) => {
+            Some(Settling { along, heading, hold, .. }) => {
                 Command { v: hold.v - TERMINAL_RATE * along, omega: hold.omega - TERMINAL_RATE * heading }
             }
         };
@@ -627,8 +727,10 @@ impl Regulator {
                 (None, _) => {}
             }
         }
-        if !tracking.clipped && !limited && tracking.terminal.is_none() {
-            self.controller.advance(&self.point, &tracking.sample, h);
+        match tracking.terminal {
+            None if !tracking.clipped && !limited => self.controller.advance(&self.point, &tracking.sample, h),
+            Some(Settling { shift: Some(shift), .. }) => self.shift = Some(shift),
+            _ => {}
         }
     }
 
@@ -716,5 +818,43 @@ fn forced(direction: Direction) -> DirectionMode {
     match direction {
         Direction::Forward => DirectionMode::Forward,
         Direction::Backward => DirectionMode::Backward,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::plant::arc;
+
+    /// The shift's own commands, held over 1 ms steps on the exact unicycle from `start`.
+    fn shifted(shift: &Shift, start: Pose) -> Pose {
+        let h = 1e-3;
+        let steps = (SHIFT_DURATION / h).round() as usize;
+        (0..steps).fold(start, |pose, k| {
+            let (_, _, w) = shift.at(shift.start + k as f64 * h);
+            arc(pose, w.v, w.omega, h, Vec2::ZERO)
+        })
+    }
+
+    #[test]
+    fn a_shift_moves_the_axle_sideways_only() {
+        for (theta, lateral) in [(0.0, 0.004), (2.0, -0.004), (-1.0, 0.0007), (3.0, 0.02)] {
+            let goal = Pose::new(0.5, -0.2, theta);
+            let (u, n) = frame(theta);
+            let start = goal.position() + n * lateral;
+            let shift = Shift::removing(lateral, 10.0, 1.0);
+            let end = shifted(&shift, Pose::new(start.x, start.y, theta));
+            let offset = end.position() - goal.position();
+            // the along excursion is 2 amplitude, the turn SHIFT_TURN: errors of the 1 ms
+            // steps only
+            assert!(n.dot(offset).abs() < 1e-3 * lateral.abs(), "{theta}: lateral {} of {lateral}", n.dot(offset));
+            assert!(u.dot(offset).abs() < 1e-3 * shift.amplitude.abs(), "{theta}: along {}", u.dot(offset));
+            assert!(wrap(end.theta - theta).abs() < 1e-6, "{theta}: heading {}", end.theta - theta);
+        }
+        // the most it shifts, and nothing outside its time
+        assert_eq!(Shift::removing(0.5, 0.0, 0.02), Shift::removing(0.02, 0.0, 0.02));
+        let shift = Shift::removing(0.004, 1.0, 1.0);
+        assert_eq!(shift.at(0.999).2, Command::default());
+        assert_eq!(shift.at(1.0 + SHIFT_DURATION).2, Command::default());
     }
 }
