@@ -251,10 +251,11 @@ impl Shift {
     }
 
     /// At `t`: the reference's along offset (m) from the goal and heading offset (rad)
-    /// from the goal's heading, and its commands; all 0 outside the shift.
+    /// from the goal's heading, and its commands; all 0 outside the shift and for no
+    /// shift (amplitude 0).
     fn at(&self, t: f64) -> (f64, f64, Command) {
         let r = (t - self.start) / SHIFT_DURATION;
-        if !(0.0..1.0).contains(&r) {
+        if !(0.0..1.0).contains(&r) || self.amplitude == 0.0 {
             return (0.0, 0.0, Command::default());
         }
         let rate = std::f64::consts::TAU / SHIFT_DURATION;
@@ -675,7 +676,7 @@ impl Regulator {
             }
         };
         let along = sample.axes.0.dot(from_reference);
-        Some(Settling { along, heading: wrap(pose.theta - goal.theta - reference_heading), hold, shift })
+        Some(Settling { along, heading: wrap(wrap(pose.theta - goal.theta) - reference_heading), hold, shift })
     }
 
     /// Commands for the tracking state, within the limits; does not change the
@@ -854,7 +855,9 @@ mod tests {
         // the most it shifts, and nothing outside its time
         assert_eq!(Shift::removing(0.5, 0.0, 0.02), Shift::removing(0.02, 0.0, 0.02));
         let shift = Shift::removing(0.004, 1.0, 1.0);
-        assert_eq!(shift.at(0.999).2, Command::default());
-        assert_eq!(shift.at(1.0 + SHIFT_DURATION).2, Command::default());
+        let none = (0.0, 0.0, Command::default());
+        assert_eq!((shift.at(0.999), shift.at(1.0 + SHIFT_DURATION)), (none, none));
+        assert_ne!(shift.at(1.2), none);
+        assert_eq!(Shift::removing(0.0, 1.0, 1.0).at(1.2), none);
     }
 }
