@@ -37,7 +37,7 @@
 //! runs exactly as without identification: the same floating-point operations, bit for
 //! bit.
 
-use crate::numerics::geometry::{wrap, Pose};
+use crate::numerics::geometry::{frame, wrap, Pose, Vec2};
 use crate::numerics::math::{exp, sin, sin_cos};
 use serde::{Deserialize, Serialize};
 
@@ -61,6 +61,13 @@ pub const MIN_SPREAD: f64 = 0.05;
 /// chance (the Pioneer 3-DX with a GPS + compass read c = -0.22 m, g = 0.34 in its first
 /// 2 s).
 pub const SIGNIFICANCE: f64 = 3.0;
+/// The least number of blocks (weighted by the forgetting) either fit needs before its
+/// estimate is used, when it fits a noisy sensor's samples (`Identifier::sampled`): the
+/// standard errors behind SIGNIFICANCE mean little with a few degrees of freedom (with 2
+/// blocks, 3 standard errors of the fit through 0 are passed by chance one time in 5).
+/// On by default, the identification had the Pioneer 3-DX with a GPS + compass end up
+/// to 8.1 mm and 0.57 deg off (6.7 mm and 0.54 deg with it off) from early false fits.
+pub const MIN_SAMPLED_BLOCKS: f64 = 8.0;
 /// The least |g - 1| used.
 pub const MIN_GAIN_CHANGE: f64 = 0.15;
 /// The range the gain used is kept in: at most 3 times the command, as the fit on a
@@ -70,16 +77,13 @@ pub const MIN_GAIN_CHANGE: f64 = 0.15;
 /// vehicle.
 pub const GAIN_RANGE: (f64, f64) = (1.0 / 3.0, 1.5);
 
-/// Whether the regulator identifies the vehicle and uses what it finds. Off by default
-/// for now: on, the Husky ends within 0.4 mm in fmpy's simulate_ssp as in our master,
-/// but with a noisy pose sensor and no `pose_*` told, the raw inputs' noise moves the
-/// runs (simulate_ssp and our master 1.4e-4 m apart with motion capture, were 1.9e-5 m),
-/// and told a GPS + compass the Husky is within 10 mm and 1 deg in 5 of 24 runs
+/// Whether the regulator identifies the vehicle and uses what it finds. On by default:
+/// an ideal unicycle stays below every threshold, so its runs are the same to the bit
 /// (docs/real_vehicles.md 5).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Identification {
-    #[default]
     Off,
+    #[default]
     On,
 }
 
@@ -94,6 +98,12 @@ pub struct Turning {
 
 impl Turning {
     pub const UNICYCLE: Turning = Turning { offset: 0.0, gain: 1.0 };
+}
+
+impl Default for Turning {
+    fn default() -> Self {
+        Turning::UNICYCLE
+    }
 }
 
 /// The motion measured between two instants: the poses at both and the integral of the
@@ -171,10 +181,11 @@ impl Sums {
     }
 }
 
-/// The pose a step started from, and the omega held over it.
+/// The pose a step started from, its heading's unit vector, and the omega held over it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 struct Start {
     pose: Pose,
+    heading: Vec2,
     omega: f64,
     h: f64,
 }
@@ -200,42 +211,80 @@ pub struct Identifier {
     turn: Sums,
     /// The heading swept in all (rad).
     swept: f64,
+    /// The blocks either fit needs before it is used: MIN_SAMPLED_BLOCKS for a noisy
+    /// sensor's samples, 0 for exact poses.
+    min_blocks: f64,
+    /// What `offset` and `gain` give, kept from when they last could change (a block
+    /// completed, or the heading swept passed MIN_SWEEP): read at every step, they are
+    /// not recomputed there.
+    used: Turning,
+    /// What `fitted` gives, kept from the last block.
+    estimates: (f64, f64),
 }
 
 impl Identifier {
-    /// Records that `omega` (rad/s) is held for `h` s from `pose`, completing the step
-    /// that ended at `pose`.
-    pub fn observe(&mut self, pose: Pose, omega: f64, h: f64) {
+    /// The identifier of a noisy sensor's samples (`fit`), not of exact poses (`observe`).
+    pub fn sampled() -> Identifier {
+        Identifier { min_blocks: MIN_SAMPLED_BLOCKS, ..Identifier::default() }
+    }
+
+    /// Records that `omega` (rad/s) is held for `h` s from `pose`, whose heading's unit
+    /// vector is `heading` (u(theta), which the tracker has computed already), completing
+    /// the step that ended at `pose`.
+    #[inline]
+    pub fn observe(&mut self, pose: Pose, heading: Vec2, omega: f64, h: f64) {
         if let Some(s) = self.start.filter(|s| s.h > 0.0) {
-            self.fit(&Displacement { from: s.pose, to: pose, commanded: s.omega * s.h, duration: s.h });
+            let m = Displacement { from: s.pose, to: pose, commanded: s.omega * s.h, duration: s.h };
+            self.fit_along(&m, s.heading, heading);
         }
-        self.start = Some(Start { pose, omega, h });
+        self.start = Some(Start { pose, heading, omega, h });
     }
 
     /// Adds the motion `m` to the block in progress, and the block to the fits once it
     /// lasts BLOCK.
     pub fn fit(&mut self, m: &Displacement) {
+        self.fit_along(m, frame(m.from.theta).0, frame(m.to.theta).0);
+    }
+
+    /// `fit` with the unit vectors u0, u1 of the headings at both ends: the mid-step
+    /// heading's is their bisector (u0 + u1) / |u0 + u1| and 2 sin(dtheta / 2) is
+    /// 2 (u0 x u1) / |u0 + u1|, a square root for a sine and a cosine, as the step turns
+    /// by less than pi (beyond 2.4 rad, where they lose accuracy, the sines).
+    fn fit_along(&mut self, m: &Displacement, u0: Vec2, u1: Vec2) {
         let (from, to) = (m.from, m.to);
         let dtheta = wrap(to.theta - from.theta);
-        let mid = from.theta + dtheta / 2.0;
-        let (dx, dy) = (to.x - from.x, to.y - from.y);
-        let (sin_mid, cos_mid) = sin_cos(mid);
-        let lateral = dy * cos_mid - dx * sin_mid;
+        let d = to.position() - from.position();
+        let bisector = u0 + u1;
+        let squared = bisector.norm_squared();
+        let (chord_turn, lateral) = if squared > 0.5 {
+            let length = squared.sqrt();
+            (2.0 * u0.cross(u1) / length, bisector.cross(d) / length)
+        } else {
+            let (sin_mid, cos_mid) = sin_cos(from.theta + dtheta / 2.0);
+            (2.0 * sin(dtheta / 2.0), d.y * cos_mid - d.x * sin_mid)
+        };
         let b = self.block;
         self.block = Block {
-            chord_turn: b.chord_turn + 2.0 * sin(dtheta / 2.0),
+            chord_turn: b.chord_turn + chord_turn,
             lateral: b.lateral + lateral,
             commanded: b.commanded + m.commanded,
             turned: b.turned + dtheta,
             duration: b.duration + m.duration,
         };
+        let unswept = self.swept < MIN_SWEEP;
         self.swept += dtheta.abs();
+        let mut changed = unswept && self.swept >= MIN_SWEEP;
         // the relative margin makes sums like 0.2499999 s count as a block
         if self.block.duration >= BLOCK * (1.0 - 1e-9) {
             let (b, forget) = (self.block, exp(-self.block.duration / MEMORY));
             self.lateral.add(forget, b.chord_turn, b.lateral);
             self.turn.add(forget, b.commanded / b.duration, b.turned / b.duration);
             self.block = Block::default();
+            self.estimates = self.fitted();
+            changed = true;
+        }
+        if changed {
+            self.used = Turning { offset: self.offset(), gain: self.gain().unwrap_or(1.0) };
         }
     }
 
@@ -251,6 +300,7 @@ impl Identifier {
         let c = self.lateral.slope_through_0();
         let fitted = self.lateral.fit_through_0() >= MIN_FIT;
         match self.swept >= MIN_SWEEP
+            && self.lateral.n >= self.min_blocks
             && c.abs() > MIN_OFFSET
             && fitted
             && c.abs() > SIGNIFICANCE * self.lateral.slope_error_through_0()
@@ -263,20 +313,31 @@ impl Identifier {
     /// The omega gain g within GAIN_RANGE, once significant; else `None` (taken as 1).
     pub fn gain(&self) -> Option<f64> {
         let n = self.turn.n;
-        let excited = n > 0.0 && self.turn.spread() > (MIN_SPREAD * n).powi(2);
+        let excited = n > 0.0 && n >= self.min_blocks && self.turn.spread() > (MIN_SPREAD * n).powi(2);
         let g = self.turn.slope();
         let departs = (g - 1.0).abs() > MIN_GAIN_CHANGE;
         (excited && departs && self.turn.fit() >= MIN_FIT && (g - 1.0).abs() > SIGNIFICANCE * self.turn.slope_error())
             .then(|| g.clamp(GAIN_RANGE.0, GAIN_RANGE.1))
     }
 
-    /// The offset and gain used (`offset`, `gain`): the unicycle until they are significant.
+    /// The offset and gain used (`offset`, `gain`; 1 for none): the unicycle until they
+    /// are significant.
+    #[inline]
     pub fn turning(&self) -> Turning {
-        Turning { offset: self.offset(), gain: self.gain().unwrap_or(1.0) }
+        self.used
     }
 
     /// The fits as they stand, significant or not: (c m, g); (0, 1) before any data.
+    #[inline]
     pub fn estimates(&self) -> (f64, f64) {
+        match self.lateral.n > 0.0 {
+            true => self.estimates,
+            false => (0.0, 1.0),
+        }
+    }
+
+    /// `estimates` computed from the sums.
+    fn fitted(&self) -> (f64, f64) {
         let c = if self.lateral.xx > 0.0 { self.lateral.slope_through_0() } else { 0.0 };
         let g = if self.turn.spread() > 0.0 { self.turn.slope() } else { 1.0 };
         (c, g)
@@ -286,7 +347,6 @@ impl Identifier {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::numerics::geometry::frame;
 
     /// A unicycle about the point c behind the reported one, turning by g omega + d.
     fn drive(c: f64, g: f64, d: f64, h: f64, steps: usize) -> Identifier {
@@ -295,7 +355,7 @@ mod tests {
         for k in 0..=steps {
             let (v, omega) = (0.3, 0.8 * (k as f64 * h * 0.7).sin());
             let u = frame(theta).0;
-            id.observe(Pose::new(x + c * u.x, y + c * u.y, theta), omega, h);
+            id.observe(Pose::new(x + c * u.x, y + c * u.y, theta), u, omega, h);
             let w = g * omega + d;
             let mid = theta + w * h / 2.0;
             let chord = if w == 0.0 { v * h } else { 2.0 * v / w * (w * h / 2.0).sin() };
@@ -339,14 +399,79 @@ mod tests {
     }
 
     #[test]
+    fn what_is_used_is_what_the_fits_give_at_every_step() {
+        // the kept `used` against the fits recomputed, through the swept threshold and
+        // every block, on a skid steer and a unicycle, exact and sampled
+        for (c, g, sampled) in [(0.175, 0.5, false), (0.0, 1.0, false), (0.175, 0.5, true)] {
+            let mut id = if sampled { Identifier::sampled() } else { Identifier::default() };
+            let (mut x, mut y, mut theta, h) = (0.5, -0.2, 0.3, 0.01);
+            let mut used = 0;
+            for k in 0..2000 {
+                let (v, omega) = (0.3, 0.8 * (k as f64 * h * 0.7).sin());
+                let u = frame(theta).0;
+                id.observe(Pose::new(x + c * u.x, y + c * u.y, theta), u, omega, h);
+                let fresh = Turning { offset: id.offset(), gain: id.gain().unwrap_or(1.0) };
+                assert_eq!(id.turning(), fresh, "step {k}");
+                assert_eq!(id.estimates(), id.fitted(), "step {k}");
+                used += usize::from(fresh != Turning::UNICYCLE);
+                let w = g * omega;
+                let chord = if w == 0.0 { v * h } else { 2.0 * v / w * (w * h / 2.0).sin() };
+                (x, y, theta) =
+                    (x + chord * (theta + w * h / 2.0).cos(), y + chord * (theta + w * h / 2.0).sin(), theta + w * h);
+            }
+            assert_eq!(used > 0, c != 0.0, "c = {c}: used at {used} steps");
+        }
+    }
+
+    #[test]
+    fn a_sampled_fit_waits_for_enough_blocks() {
+        // exact poses: used after 2 blocks already; a noisy sensor's samples: MIN_SAMPLED_BLOCKS
+        let blocks = |mut id: Identifier| {
+            let (mut x, mut y, mut theta, h) = (0.5, -0.2, 0.3, 0.01);
+            for k in 0..3000 {
+                let omega = 0.8 * (k as f64 * h * 3.0).sin() + 0.5;
+                let u = frame(theta).0;
+                id.observe(Pose::new(x + 0.175 * u.x, y + 0.175 * u.y, theta), u, omega, h);
+                if id.offset() != 0.0 && id.gain().is_some() {
+                    return (k as f64 * h / BLOCK).floor();
+                }
+                let (w, v) = (0.5 * omega, 0.3);
+                let chord = 2.0 * v / w * (w * h / 2.0).sin();
+                (x, y, theta) =
+                    (x + chord * (theta + w * h / 2.0).cos(), y + chord * (theta + w * h / 2.0).sin(), theta + w * h);
+            }
+            f64::INFINITY
+        };
+        let (exact, sampled) = (blocks(Identifier::default()), blocks(Identifier::sampled()));
+        assert!(exact < MIN_SAMPLED_BLOCKS && sampled >= MIN_SAMPLED_BLOCKS, "{exact} {sampled} blocks");
+        assert!(sampled < 2.0 * MIN_SAMPLED_BLOCKS, "{sampled} blocks");
+    }
+
+    #[test]
+    fn the_bisector_gives_the_sines() {
+        // the block sums from u0, u1 against 2 sin(dtheta / 2) and the displacement across
+        // the mid-step heading, for turns up to 3 rad (the sines' branch beyond 2.4)
+        for k in 0..=60 {
+            let (theta, dtheta) = (-3.0 + 0.1 * k as f64, -3.0 + 0.1 * k as f64);
+            let (from, to) = (Pose::new(0.2, -0.1, theta), Pose::new(0.25, -0.13, theta + dtheta));
+            let mut id = Identifier::default();
+            id.fit(&Displacement { from, to, commanded: 0.0, duration: 0.01 });
+            let mid = theta + dtheta / 2.0;
+            let lateral = -0.03 * mid.cos() - 0.05 * mid.sin();
+            let (b, sines) = (id.block, 2.0 * (dtheta / 2.0).sin());
+            assert!((b.chord_turn - sines).abs() < 1e-14 && (b.lateral - lateral).abs() < 1e-14, "{dtheta}: {b:?}");
+        }
+    }
+
+    #[test]
     fn an_interrupted_step_is_not_fitted() {
         // a master's initial zeros, then the robot 3.6 m away: one step of that would read
         // as metres of sideways slip
         let mut id = drive(0.0, 1.0, 0.0, 0.01, 10);
         let before = id.estimates();
-        id.observe(Pose::new(0.0, 0.0, 0.0), 0.0, 0.01);
+        id.observe(Pose::new(0.0, 0.0, 0.0), frame(0.0).0, 0.0, 0.01);
         id.interrupt();
-        id.observe(Pose::new(3.0, 2.0, std::f64::consts::PI), 0.0, 0.01);
+        id.observe(Pose::new(3.0, 2.0, std::f64::consts::PI), frame(std::f64::consts::PI).0, 0.0, 0.01);
         assert_eq!(id.estimates(), before);
         assert_eq!(id.offset(), 0.0);
     }

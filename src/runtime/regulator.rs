@@ -117,7 +117,7 @@ impl Default for Config {
             wheels: Wheels::PIONEER_3DX,
             replan: Replanning::default(),
             estimator: EstimatorSpec::default(),
-            identify: Identification::Off,
+            identify: Identification::On,
             course: Course::default(),
         }
     }
@@ -171,6 +171,11 @@ pub struct Tracking {
     /// The controlled point's motion direction on the leg tracked: a route's next leg
     /// may take the other (`Regulator::advance` switches to it).
     pub direction: Direction,
+    /// The command for this state, within the limits (`Regulator::command`), computed
+    /// once: the step's advance needs it again (the rate limits, the identification).
+    pub sent: Command,
+    /// A limit changed the command (the integral states hold over the step).
+    pub limit_active: bool,
 }
 
 /// After the arrival time, with a sensor whose position is noisy, PIC and STC stop
@@ -346,7 +351,7 @@ impl Regulator {
                 applies.then_some(Terminal { goal: config.goal, reach })
             },
             identifier: (config.identify == Identification::On && config.planner.kind == PlannerKind::HeadingExact)
-                .then(Identifier::default),
+                .then(|| if config.estimator.is_exact() { Identifier::default() } else { Identifier::sampled() }),
             sampled: !config.estimator.is_exact(),
             offset: 0.0,
             start_time: t0,
@@ -385,17 +390,17 @@ impl Regulator {
     #[inline]
     pub fn replan_due(&self, config: &Config, t: f64, pose: &Pose) -> Option<Attempt> {
         // the common case first, cheap enough to inline into every communication point
-        if config.replan.is_off() && self.identifier.is_none() {
-            return None;
-        }
-        self.replan_attempt(config, t, pose)
-    }
-
-    fn replan_attempt(&self, config: &Config, t: f64, pose: &Pose) -> Option<Attempt> {
-        let identified = self.identifier.as_ref().map(|i| i.offset()).filter(|c| (c - self.offset).abs() > MIN_OFFSET);
+        let identified =
+            self.identifier.as_ref().map(|i| i.turning().offset).filter(|c| (c - self.offset).abs() > MIN_OFFSET);
         if config.replan.is_off() && identified.is_none() {
             return None;
         }
+        self.replan_attempt(config, t, pose, identified)
+    }
+
+    /// `replan_due` past its common case; `identified`: the turning-point offset c (m)
+    /// when it moved by more than MIN_OFFSET from the one planned for.
+    fn replan_attempt(&self, config: &Config, t: f64, pose: &Pose, identified: Option<f64>) -> Option<Attempt> {
         let Guide::Route(legs) = &self.guide else { return None };
         let Leg { reference, path, goal, tau } = &legs[leg_at(legs, t)];
         if reference.shape == Shape::ControlledPoint {
@@ -550,7 +555,20 @@ impl Regulator {
         let sample = Sample { theta: pose.theta, e, z_d_dot, heading, turn_rate, axes };
         let direction = point.direction;
         let terminal = self.settling(t, pose, &sample, direction, disturbance);
-        Tracking { pose: *given, z, z_d, sample, clipped, terminal, direction }
+        let mut tracking = Tracking {
+            pose: *given,
+            z,
+            z_d,
+            sample,
+            clipped,
+            terminal,
+            direction,
+            sent: Command::default(),
+            limit_active: false,
+        };
+        let Limited { command, active } = self.limited(&tracking);
+        (tracking.sent, tracking.limit_active) = (command, active);
+        tracking
     }
 
     /// The terminal law's errors at `t` from `pose`, when it is due (`Settling`).
@@ -578,11 +596,13 @@ impl Regulator {
         Some(Settling { along: sample.axes.0.dot(offset), heading: wrap(pose.theta - goal.theta), hold })
     }
 
-    /// Commands for the tracking state, within the limits; does not change the
-    /// regulator. The rate limits take the last step's h, as the next is not known yet
-    /// (a master's steps rarely change); at the first point only the speed limits apply.
+    /// Commands for the tracking state, within the limits (`Tracking::sent`, computed
+    /// when it was tracked); does not change the regulator. The rate limits take the last
+    /// step's h, as the next is not known yet (a master's steps rarely change); at the
+    /// first point only the speed limits apply.
+    #[inline]
     pub fn command(&self, tracking: &Tracking) -> Command {
-        self.limited(tracking).command
+        tracking.sent
     }
 
     fn limited(&self, tracking: &Tracking) -> Limited {
@@ -592,7 +612,8 @@ impl Regulator {
                 Command { v: hold.v - TERMINAL_RATE * along, omega: hold.omega - TERMINAL_RATE * heading }
             }
         };
-        if let Some(g) = self.identifier.as_ref().and_then(|i| i.gain()) {
+        // a gain used is at least MIN_GAIN_CHANGE off 1 (`Identifier::gain`)
+        if let Some(g) = self.identifier.as_ref().map(|i| i.turning().gain).filter(|&g| g != 1.0) {
             w.omega /= g;
         }
         match self.limits.any() {
@@ -615,17 +636,16 @@ impl Regulator {
         }
         let mut limited = false;
         // what was sent matters only to the limits and the identification
-        if self.limits.any() || self.identifier.is_some() {
-            let sent = self.limited(tracking);
-            if self.limits.any() {
-                (limited, self.previous) = (sent.active, Some((sent.command, h)));
+        if self.limits.any() {
+            (limited, self.previous) = (tracking.limit_active, Some((tracking.sent, h)));
+        }
+        // as the integral states, the fits hold while the pose is far off the plan
+        match (self.identifier.as_mut().filter(|_| !self.sampled), tracking.clipped) {
+            (Some(identifier), false) => {
+                identifier.observe(tracking.pose, tracking.sample.axes.0, tracking.sent.omega, h)
             }
-            // as the integral states, the fits hold while the pose is far off the plan
-            match (self.identifier.as_mut().filter(|_| !self.sampled), tracking.clipped) {
-                (Some(identifier), false) => identifier.observe(tracking.pose, sent.command.omega, h),
-                (Some(identifier), true) => identifier.interrupt(),
-                (None, _) => {}
-            }
+            (Some(identifier), true) => identifier.interrupt(),
+            (None, _) => {}
         }
         if !tracking.clipped && !limited && tracking.terminal.is_none() {
             self.controller.advance(&self.point, &tracking.sample, h);

@@ -9,7 +9,7 @@
 //! the error. Afterwards every communication point gives commands from the pose estimate
 //! (the inputs themselves unless `pose_*` say otherwise; direct feedthrough), within the
 //! limits, replanning from it when `replan_period` or `replan_error` says so or the
-//! identified turning point moves (`identify`; all off by default; `Regulator::replan_due`,
+//! identified turning point moves (`identify`, on by default, the others off; `Regulator::replan_due`,
 //! adopted by the step), and each step advances the tracker's integral state and the
 //! estimate (METHOD.md sections 4 to 9, docs/real_vehicles.md; the baselines of section 13,
 //! `controller` 3 and 4, have none, and 4 plans nothing). The goal and tau are tunable: a
