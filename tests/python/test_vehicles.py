@@ -2,7 +2,7 @@
 closing the loop with PoseRegulator.fmu through the project's master from the paper's
 start to the goal (0, 0, theta_goal) at tau = 30 s. The bounds are regression bounds on
 what was measured (the Husky, a skid steer driven with the track of its URDF, ends far
-off; see each bound), not targets."""
+off without the identification; see each bound), not targets."""
 
 import math
 import pathlib
@@ -18,10 +18,12 @@ from posereg.fmu import Slave, unpacked
 
 VEHICLES = paths.FMU_DIR / "vehicles"
 NAMES = ("Husky", "Pioneer3DX")
-# (vehicle, goal deg): measured (axle mm, heading deg) -> bounds (mm, |deg|)
-#   Husky 0: 3960 mm, -27.0 deg; Husky 150: 11.8 mm, +6.79 deg;
-#   Pioneer3DX 0: 0.007 mm, 0.001 deg; Pioneer3DX 150: 0.06 mm, -0.03 deg.
-BOUNDS = {("Husky", 0): (4200, 35), ("Husky", 150): (15, 8),
+# (vehicle, goal deg): measured (axle mm, heading deg) -> bounds (mm, |deg|), with the
+# defaults (identification on):
+#   Husky 0: 0.88 mm, +0.17 deg; Husky 150: 0.37 mm, -0.27 deg (identify=0: 3960 mm,
+#   -27.0 deg and 11.8 mm, +6.79 deg);
+#   Pioneer3DX 0: 0.005 mm, 0.001 deg (0.007 mm with identify=0); Pioneer3DX 150: 0.06 mm, -0.03 deg.
+BOUNDS = {("Husky", 0): (3, 1), ("Husky", 150): (3, 1),
           ("Pioneer3DX", 0): (1, 0.1), ("Pioneer3DX", 150): (1, 0.1)}
 
 
