@@ -54,8 +54,12 @@ pub const MIN_SWEEP: f64 = 0.2;
 /// The least offset used (m).
 pub const MIN_OFFSET: f64 = 0.01;
 /// The least standard deviation of the omega sent over the memory (rad/s) before the
-/// gain is used.
-pub const MIN_SPREAD: f64 = 0.05;
+/// gain is used. A disturbance d2(t) that varies in time, which the tracker compensates,
+/// spreads the omega sent without spreading the turn rate, and biases the fitted gain
+/// towards 0 (the closed loop's bias: roughly by var(d2) / var(omega sent)): with
+/// MIN_GAIN_CHANGE 0.3, at 0.05 rad/s 44 of the accuracy suite's unicycle runs (d2(t) up
+/// to 0.05 rad/s) read a gain for a while, at 0.1 none.
+pub const MIN_SPREAD: f64 = 0.1;
 /// How many standard errors of its fit an estimate must depart by (c from 0, g from 1):
 /// with a noisy sensor the first blocks' fits can explain their few points well by
 /// chance (the Pioneer 3-DX with a GPS + compass read c = -0.22 m, g = 0.34 in its first
@@ -69,7 +73,7 @@ pub const SIGNIFICANCE: f64 = 3.0;
 /// to 8.1 mm and 0.57 deg off (6.7 mm and 0.54 deg with it off) from early false fits.
 pub const MIN_SAMPLED_BLOCKS: f64 = 8.0;
 /// The least |g - 1| used.
-pub const MIN_GAIN_CHANGE: f64 = 0.15;
+pub const MIN_GAIN_CHANGE: f64 = 0.3;
 /// The range the gain used is kept in: at most 3 times the command, as the fit on a
 /// vehicle that barely turns on the spot (the Husky: 0.1 there, 0.3 on the move) would
 /// otherwise amplify omega tenfold (on the Husky's vehicle table a bound of 0.1 passed

@@ -287,8 +287,9 @@ pub struct Regulator {
     /// Where the terminal law settles, when it applies (PIC or STC, a sensor whose
     /// position is noisy).
     terminal: Option<Terminal>,
-    /// The vehicle's identification; `None` with `Config::identify` off, and with the
-    /// paper's planner: it reproduces the paper's method, and its controlled-point paths
+    /// The vehicle's identification; `None` with `Config::identify` off, for the
+    /// baselines (the Kanayama tracker and the stabiliser reproduce their literature), and
+    /// with the paper's planner: it reproduces the paper's method, and its controlled-point paths
     /// are never replanned from a turning point. (Its time-varying-disturbance scenario
     /// also showed the gain fit's closed-loop bias: the tracker's compensation of d2(t)
     /// correlates the omega sent with the turn rate, and read as a gain.)
@@ -350,8 +351,10 @@ impl Regulator {
                 let applies = config.controller.steers_virtual_point() && reach > 0.0;
                 applies.then_some(Terminal { goal: config.goal, reach })
             },
-            identifier: (config.identify == Identification::On && config.planner.kind == PlannerKind::HeadingExact)
-                .then(|| if config.estimator.is_exact() { Identifier::default() } else { Identifier::sampled() }),
+            identifier: (config.identify == Identification::On
+                && config.planner.kind == PlannerKind::HeadingExact
+                && config.controller.steers_virtual_point())
+            .then(|| if config.estimator.is_exact() { Identifier::default() } else { Identifier::sampled() }),
             sampled: !config.estimator.is_exact(),
             offset: 0.0,
             start_time: t0,
