@@ -32,7 +32,8 @@
 //! `Identifier::gain`): enough excitation (the heading swept MIN_SWEEP in all, the
 //! blocks' omega spread by MIN_SPREAD over the memory), a fit that explains the data
 //! (R^2 >= MIN_FIT), a departure beyond the threshold (|c| > MIN_OFFSET,
-//! |g - 1| > MIN_GAIN_CHANGE) and beyond SIGNIFICANCE standard errors of the fit. An
+//! |g - 1| > MIN_GAIN_CHANGE), beyond SIGNIFICANCE standard errors of the fit and, for a
+//! noisy sensor's samples, over MIN_SAMPLED_BLOCKS blocks at least. An
 //! ideal unicycle stays below the thresholds by orders of magnitude, so the regulator
 //! runs exactly as without identification: the same floating-point operations, bit for
 //! bit.
