@@ -668,6 +668,10 @@ impl Regulator {
         if t < arrival {
             return None;
         }
+        // `pose` is the turning point, moved back by the identified offset, and `goal` the
+        // user's: on a skid steer (c beyond the reach) the law does not act. Measured with
+        // the goal moved back as well, so that it did: the Husky with motion capture ended
+        // within 10 mm and 1 deg in 10 runs of 24 instead of 19 (turning on the spot moves it)
         let offset = self.regulated_point(pose) - goal.position();
         let goal_axes = frame(goal.theta);
         // decided once, at the first point near the goal SHIFT_AFTER after the arrival
