@@ -15,7 +15,7 @@
 
 use crate::definition::Definition;
 use crate::ffi::*;
-use crate::instance::{Category, Instance, Outcome, State};
+use crate::instance::{Category, Instance, Outcome, Refusal, State};
 use crate::states::Function;
 use crate::{Model, Severity};
 use std::any::Any;
@@ -50,7 +50,8 @@ unsafe fn call<M: Model>(
     }
     match catch_unwind(AssertUnwindSafe(|| f(&mut *instance))) {
         Ok(Ok(status)) => status,
-        failed => failure(instance, function, failed),
+        Ok(Err(refusal)) => failure(instance, function, Ok(refusal)),
+        Err(payload) => failure(instance, function, Err(payload)),
     }
 }
 
@@ -63,7 +64,7 @@ fn not_allowed<M: Model>(instance: &mut Instance<M>, function: Function) -> fmi2
         return fmi2Fatal;
     }
     let refusal = format!("illegal call sequence: not allowed in state {:?}", instance.now.state).into();
-    failure(instance, function, Ok(Err(refusal)))
+    failure(instance, function, Ok(refusal))
 }
 
 /// Records a refused call (its severity decides the status and the next state) or a
@@ -73,12 +74,11 @@ fn not_allowed<M: Model>(instance: &mut Instance<M>, function: Function) -> fmi2
 fn failure<M: Model>(
     instance: &mut Instance<M>,
     function: Function,
-    failed: Result<Outcome, Box<dyn Any + Send>>,
+    failed: Result<Refusal, Box<dyn Any + Send>>,
 ) -> fmi2Status {
     let name = function.name();
     match failed {
-        Ok(Ok(status)) => status,
-        Ok(Err(refusal)) => {
+        Ok(refusal) => {
             let (category, state, status) = match refusal.severity {
                 Severity::Discard => (Category::Discard, instance.now.state, fmi2Discard),
                 Severity::Error => (Category::Error, State::Error, fmi2Error),
