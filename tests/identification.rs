@@ -1,48 +1,91 @@
 //! The regulator's identification of the vehicle (`control::identification`): on a
 //! skid-steer-like plant (a unicycle about a point c behind the reported one, turning by
 //! g omega) it reaches the goal, which it misses without; on the ideal unicycle it
-//! changes nothing, to the bit.
+//! changes nothing, to the bit. On a plant that also slips sideways as it turns, the
+//! straight run-in it ends the route with once it tracks the turning point
+//! (`runtime::regulator::RunIn`) brings the heading onto the goal's.
 
 use posereg::control::identification::Identification;
-use posereg::numerics::geometry::{u, wrap};
+use posereg::numerics::geometry::wrap;
+use posereg::planning::course::{Course, Waypoint};
+use posereg::runtime::regulator::RUN_IN_LENGTH;
 use posereg::{simulate, Config, ControllerKind, Limits, Options, Pose, Regulator, Scenario, PAPER_START};
 
 /// The Husky of Bullet as the previous investigation measured it (notes/husky): c = 0.175 m, g = 0.3.
 const C: f64 = 0.175;
 const G: f64 = 0.3;
+/// The speed (m/s) at which a skid steer whose turning point moves with the speed turns
+/// about a point C / 2 behind the reported one (`Skid::Moving`).
+const HALF_SPEED: f64 = 0.2;
 
-/// A run from the paper's start to (0, 0, `theta` deg) in 30 s at 10 ms on the skid
-/// plant; the final (axle error m, heading error rad) of the reported point.
-fn skid_run(theta: f64, controller: ControllerKind, identify: Identification) -> (f64, f64) {
+/// The skid plant, its pose the reported point's: it turns by g omega, about a point C
+/// behind the reported one (`Fixed`), or about a point that moves towards it with the
+/// speed (`Moving`: C HALF_SPEED / (HALF_SPEED + |v|) behind), as the Husky's fits of c
+/// moved from turning on the spot to driving (docs/real_vehicles.md 5).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Skid {
+    Fixed,
+    Moving,
+}
+
+impl Skid {
+    /// The offset of the turning point at speed `v` (m).
+    fn offset(self, v: f64) -> f64 {
+        match self {
+            Skid::Fixed => C,
+            Skid::Moving => C * HALF_SPEED / (HALF_SPEED + v.abs()),
+        }
+    }
+
+    /// The reported pose `p` after a step of h: the arc of the turning point, which is
+    /// offset(v) behind.
+    fn step(self, p: Pose, v: f64, omega: f64, h: f64) -> Pose {
+        let c = self.offset(v);
+        let pivot = p.moved_back(c);
+        let omega = G * omega;
+        let mid = pivot.theta + omega * h / 2.0;
+        let chord = v * h * if omega == 0.0 { 1.0 } else { (omega * h / 2.0).sin() / (omega * h / 2.0) };
+        Pose::new(pivot.x + chord * mid.cos(), pivot.y + chord * mid.sin(), pivot.theta + omega * h).moved_back(-c)
+    }
+}
+
+/// A run from the paper's start to (0, 0, `theta` deg) in 30 s at 10 ms on the `skid`
+/// plant, through `course`; the final (axle error m, heading error rad) of the reported
+/// point, and the regulator at the end.
+fn skid_run_on(
+    theta: f64,
+    controller: ControllerKind,
+    identify: Identification,
+    skid: Skid,
+    course: Course,
+) -> (f64, f64, Regulator) {
     let limits = Limits { v_max: 1.0, omega_max: 2.0, ..Limits::default() };
     let config = Config {
         controller,
         goal: Pose::new(0.0, 0.0, theta.to_radians()),
         planner: Options { limits, ..Options::default() },
         identify,
+        course,
         ..Config::default()
     };
     let (h, steps) = (0.01, 3200);
-    // the no-slip point P, and the point the regulator is told of, c ahead of it
-    let mut p = Pose::new(PAPER_START.x - C * PAPER_START.theta.cos(), PAPER_START.y, PAPER_START.theta);
-    let reported = |p: &Pose| {
-        let along = u(p.theta) * C;
-        Pose::new(p.x + along.x, p.y + along.y, p.theta)
-    };
-    let (mut regulator, _) = Regulator::start(&config, reported(&p), 0.0).unwrap();
+    let mut pose = Pose::new(PAPER_START.x, PAPER_START.y, PAPER_START.theta);
+    let (mut regulator, _) = Regulator::start(&config, pose, 0.0).unwrap();
     for k in 0..steps {
-        let (t, pose) = (k as f64 * h, reported(&p));
+        let t = k as f64 * h;
         regulator.replan_if_due(&config, t, &pose);
         let tracking = regulator.track(t, &pose);
         let command = regulator.command(&tracking);
         regulator.advance(&tracking, h);
-        let omega = G * command.omega;
-        let mid = p.theta + omega * h / 2.0;
-        let chord = command.v * h * if omega == 0.0 { 1.0 } else { (omega * h / 2.0).sin() / (omega * h / 2.0) };
-        p = Pose::new(p.x + chord * mid.cos(), p.y + chord * mid.sin(), p.theta + omega * h);
+        pose = skid.step(pose, command.v, command.omega, h);
     }
-    let end = reported(&p);
-    (end.position().norm(), wrap(end.theta - config.goal.theta))
+    (pose.position().norm(), wrap(pose.theta - config.goal.theta), regulator)
+}
+
+/// `skid_run_on` with no slip and no waypoint: (axle error m, heading error rad).
+fn skid_run(theta: f64, controller: ControllerKind, identify: Identification) -> (f64, f64) {
+    let (position, heading, _) = skid_run_on(theta, controller, identify, Skid::Fixed, Course::default());
+    (position, heading)
 }
 
 #[test]
@@ -70,5 +113,42 @@ fn the_ideal_unicycle_runs_the_same_to_the_bit() {
         s.config.identify = Identification::Off;
         let off = simulate(&s).unwrap();
         assert_eq!(on.trajectory, off.trajectory, "goal {theta} deg, {controller:?}");
+    }
+}
+
+#[test]
+fn a_skid_steer_whose_turning_point_moves_ends_on_the_goal_heading() {
+    for controller in [ControllerKind::Pic, ControllerKind::Stc] {
+        for theta in [0.0, 150.0, 220.0] {
+            let (position, heading, regulator) =
+                skid_run_on(theta, controller, Identification::On, Skid::Moving, Course::default());
+            let label = format!("{controller:?}, goal {theta} deg");
+            println!("{label}: {:.3} mm, {:.3} deg", position * 1e3, heading.to_degrees());
+            // the route ends with the straight run-in, at least RUN_IN_LENGTH l long; without
+            // it the heading ended 0.71 deg (PIC) and 0.60 deg (STC) off on goal 150 deg
+            let curve = &regulator.reference().unwrap().curve;
+            let (length, chord) = (curve.length(), (curve.point(1.0) - curve.point(0.0)).norm());
+            assert!(
+                (length - chord).abs() < 1e-6 * length,
+                "{label}: the last path is {length} m long, {chord} m across"
+            );
+            assert!(length > RUN_IN_LENGTH * 0.1, "{label}: a run-in of {length} m");
+            assert!(position < 2e-3 && heading.abs() < 0.1f64.to_radians(), "{label}: {position} m, {heading} rad");
+        }
+    }
+}
+
+#[test]
+fn a_skid_steer_passes_a_waypoint_and_ends_on_the_goal() {
+    // the leg after the waypoint, planned at the start for the reported point, is
+    // tracked for the point it was planned for, and replanned for the turning point
+    let course = Course {
+        waypoints: vec![Waypoint { pose: Pose::new(1.5, 1.0, -90f64.to_radians()), t: 12.0 }],
+        ..Course::default()
+    };
+    for controller in [ControllerKind::Pic, ControllerKind::Stc] {
+        let (position, heading, _) = skid_run_on(0.0, controller, Identification::On, Skid::Fixed, course.clone());
+        println!("{controller:?}: {:.3} mm, {:.3} deg", position * 1e3, heading.to_degrees());
+        assert!(position < 5e-3 && heading.abs() < 0.5f64.to_radians(), "{controller:?}: {position} m, {heading} rad");
     }
 }

@@ -15,7 +15,7 @@ use crate::planning::error::Error;
 use crate::planning::obstacles::{over, Surroundings};
 use crate::planning::options::{DirectionMode, Follower, Options, PlannerKind, Request, Target};
 use crate::planning::planner::{plan_along_clear_of, plan_continuing_clear_of, replan_clear_of, Plan};
-use crate::planning::reference::{Reference, Shape};
+use crate::planning::reference::{Continuation, Reference, Shape};
 use crate::planning::route::plan_course;
 use crate::robot::command::Command;
 use crate::robot::limits::{Limited, Limits};
@@ -104,7 +104,44 @@ pub struct Attempt {
     /// The turning-point offset c (m) the plan is for (`Identifier`).
     pub offset: f64,
     pub plan: Result<Plan, Error>,
+    /// The straight run-in the plan leads to, when the attempt splits it off the last
+    /// leg (`RunIn`); the plan then ends at its start.
+    pub run_in: Option<RunIn>,
 }
+
+/// The straight end of the route on an identified skid steer: its start pose (the
+/// reported point's, on the goal's heading before the goal, or after it driving
+/// backward), its plan, from rest there to the goal at the arrival, and the
+/// turning-point offset (m) that plan is for and tracked with.
+///
+/// Why: a skid steer slips sideways where it turns (the Husky's reported point moved
+/// 10 to 22 deg off its heading as it curved onto the goal), so its heading trails the
+/// path's tangent and stops there when the time law does: on the vehicle table it came
+/// to rest with z on the goal and the heading up to 9 deg off. Along a straight line it
+/// hardly turns, and with z tracked on the line the heading's error decays as e^(-s / d)
+/// with the distance s driven, d the controlled point's lead over the point the vehicle
+/// turns about.
+///
+/// The point tracked there: of the reported point and the identified turning point, the
+/// one farther back in the direction of travel (offset min(c, 0) forward, max(c, 0)
+/// backward), so that z leads both by at least l. The fitted c is a turning manoeuvre's
+/// (the Husky's was 0.07 to 0.23 m as it moved, 0.13 to 0.23 m turning on the spot):
+/// driving straight the vehicle may turn about a point nearer the reported one, and z
+/// at l ahead of the fitted point, 0.07 m behind the reported one, then trails it (the
+/// heading drifted by 10 deg along the run-in while z stayed within 3 mm of its line).
+/// So d is between l and l + |c|, and the run-in RUN_IN_LENGTH (l + |c|) long.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunIn {
+    pub from: Pose,
+    pub plan: Plan,
+    pub offset: f64,
+}
+
+/// The run-in's length, in l + |c| (`RunIn`): at most e^-3 of the heading's error left.
+pub const RUN_IN_LENGTH: f64 = 3.0;
+/// The run-in's share of the last leg's duration: the leg before it keeps at least as
+/// much again, or there is no run-in.
+pub const RUN_IN_SHARE: f64 = 0.2;
 
 impl Default for Config {
     fn default() -> Self {
@@ -288,20 +325,25 @@ struct Terminal {
 }
 
 /// One leg of the route: the reference it runs and its candidate (a replan replaces
-/// both), the pose it ends on, and its planned duration tau (s), which the replans'
-/// final window is a share of.
+/// both), the pose it ends on, its planned duration tau (s), which the replans' final
+/// window is a share of, the turning-point offset c (m) it was planned for (the pose
+/// and goal moved c back along their headings; 0: the reported point's), and whether it
+/// is the straight run-in to the goal (`RunIn`), which is not replanned as the offset
+/// moves: tracked with its own offset it ends on the goal all the same.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct Leg {
     reference: Reference,
     path: Assessed,
     goal: Pose,
     tau: f64,
+    offset: f64,
+    run_in: bool,
 }
 
 impl Leg {
     // a clone, not a copy: `Reference` holds a time law that need not stay `Copy`
-    fn of(plan: &Plan, goal: Pose, tau: f64) -> Leg {
-        Leg { reference: plan.reference.clone(), path: plan.chosen, goal, tau }
+    fn of(plan: &Plan, goal: Pose, tau: f64, offset: f64) -> Leg {
+        Leg { reference: plan.reference.clone(), path: plan.chosen, goal, tau, offset, run_in: false }
     }
 }
 
@@ -312,6 +354,60 @@ fn leg_at(legs: &[Leg], t: f64) -> usize {
         1 => 0,
         n => legs.iter().position(|leg| t < leg.reference.t0 + leg.reference.tau).unwrap_or(n - 1),
     }
+}
+
+/// `request` on a vehicle whose omega gain was identified as `gain` (1: none used):
+/// omega is divided by g before the limits, so the vehicle turns at most g omega_max and
+/// changes its turn rate at most g alpha_max, and a plan must keep within those (the
+/// wheel-speed limit is left as it is).
+fn within_gain(mut request: Request, gain: f64) -> Request {
+    if gain != 1.0 {
+        let limits = &mut request.options.limits;
+        (limits.omega_max, limits.alpha_max) = (gain * limits.omega_max, gain * limits.alpha_max);
+    }
+    request
+}
+
+/// The last leg `leg`, replanned by `request` (from the turning point at its t0, for the
+/// turning-point offset c = `offset`) continuing its running `motion`, as a plan to the run-in's
+/// start, at rest there RUN_IN_SHARE of the leg's duration before its arrival, and the
+/// run-in from there (`RunIn`), both in the leg's direction; `None` when the leg has
+/// less than twice that time left, or either plan fails (the caller then replans the leg
+/// as it is). The plan to the run-in's start is warm-started from the leg's path as any
+/// replan, with the full search if that finds nothing (the goal it ends on moved).
+fn run_in(
+    request: &Request,
+    leg: &Leg,
+    offset: f64,
+    motion: &Continuation,
+    among: &Surroundings,
+) -> Option<(Plan, RunIn)> {
+    let t = request.t0;
+    let arrival = leg.reference.t0 + leg.reference.tau;
+    let share = RUN_IN_SHARE * leg.tau;
+    let begin = arrival - share;
+    if begin - t < share {
+        return None;
+    }
+    let pass = leg.path.spec.pass;
+    // the point of the reported one and the turning point that is the farther back in
+    // the direction of travel: the controlled point is then at least l ahead of both
+    let tracked = match pass {
+        Direction::Forward => offset.min(0.0),
+        Direction::Backward => offset.max(0.0),
+    };
+    let back = frame(leg.goal.theta).0 * (pass.sign() * RUN_IN_LENGTH * (request.l + offset.abs()));
+    let from = Pose::new(leg.goal.x - back.x, leg.goal.y - back.y, leg.goal.theta);
+    let mut to_start = *request;
+    (to_start.goal, to_start.tau) = (from.moved_back(offset), begin - t);
+    to_start.options.direction_mode = forced(pass);
+    let approach = replan_clear_of(&to_start, &leg.path, motion, among)
+        .or_else(|_| plan_continuing_clear_of(&to_start, motion, among))
+        .ok()?;
+    let (start, goal) = (from.moved_back(tracked), leg.goal.moved_back(tracked));
+    let straight = Request { start, goal, t0: begin, tau: share, ..to_start };
+    let plan = plan_along_clear_of(&straight, among).ok()?;
+    Some((approach, RunIn { from, plan, offset: tracked }))
 }
 
 /// What the controller steers by.
@@ -370,9 +466,6 @@ pub struct Regulator {
     /// with: with a filtered estimate (`Config::estimator` not exact) those move as the
     /// filter's model predicts between samples, the unicycle before the fits are used.
     sampled: bool,
-    /// The turning-point offset c (m) the plan was made for: the pose and goal are moved
-    /// c back along their headings (0: the reported point).
-    offset: f64,
     /// The terminal law's sideways shift, once decided (`Shift`).
     shift: Option<Shift>,
     /// The run's start time t0 (s): a new goal's tau counts from it (`retarget`).
@@ -405,7 +498,7 @@ impl Regulator {
     /// its pose of `goals` (the last, or the only one, on the goal).
     fn build(config: &Config, plans: &[Plan], goals: &[Pose], t0: f64) -> Regulator {
         let plans = if config.controller.plans() { plans } else { &[] };
-        let legs = plans.iter().zip(goals).map(|(p, &goal)| Leg::of(p, goal, p.reference.tau)).collect();
+        let legs = plans.iter().zip(goals).map(|(p, &goal)| Leg::of(p, goal, p.reference.tau, 0.0)).collect();
         let first = plans.first();
         Regulator {
             guide: if plans.is_empty() { Guide::Goal(config.goal) } else { Guide::Route(legs) },
@@ -432,7 +525,6 @@ impl Regulator {
                 && config.controller.steers_virtual_point())
             .then(|| if config.estimator.is_exact() { Identifier::default() } else { Identifier::sampled() }),
             sampled: !config.estimator.is_exact(),
-            offset: 0.0,
             shift: None,
             start_time: t0,
         }
@@ -470,8 +562,9 @@ impl Regulator {
     #[inline]
     pub fn replan_due(&self, config: &Config, t: f64, pose: &Pose) -> Option<Attempt> {
         // the common case first, cheap enough to inline into every communication point
+        let planned_for = self.offset_at(t);
         let identified =
-            self.identifier.as_ref().map(|i| i.turning().offset).filter(|c| (c - self.offset).abs() > MIN_OFFSET);
+            self.identifier.as_ref().map(|i| i.turning().offset).filter(|c| (c - planned_for).abs() > MIN_OFFSET);
         if config.replan.is_off() && identified.is_none() {
             return None;
         }
@@ -482,7 +575,9 @@ impl Regulator {
     /// when it moved by more than MIN_OFFSET from the one planned for.
     fn replan_attempt(&self, config: &Config, t: f64, pose: &Pose, identified: Option<f64>) -> Option<Attempt> {
         let Guide::Route(legs) = &self.guide else { return None };
-        let Leg { reference, path, goal, tau } = &legs[leg_at(legs, t)];
+        let k = leg_at(legs, t);
+        let leg = &legs[k];
+        let Leg { reference, path, goal, tau, .. } = leg;
         if reference.shape == Shape::ControlledPoint {
             return None;
         }
@@ -494,7 +589,7 @@ impl Regulator {
         }
         let Replanning { period, error } = config.replan;
         let since = t - self.planned_at;
-        let identified_due = identified.is_some() && since >= ERROR_SPACING;
+        let identified_due = identified.is_some() && since >= ERROR_SPACING && !leg.run_in;
         // the relative margin makes sampled times like 0.9999999 s count as 1 s
         let period_due = period > 0.0 && since >= period * (1.0 - 1e-9);
         let error_may_be_due = error > 0.0 && since >= ERROR_SPACING;
@@ -514,23 +609,46 @@ impl Regulator {
         } else {
             return None;
         };
-        let offset = identified.filter(|_| cause == Cause::Identified).unwrap_or(self.offset);
-        let mut request = config.request(pose.moved_back(offset), t);
+        let offset = identified.filter(|_| cause == Cause::Identified).unwrap_or(leg.offset);
+        let start = pose.moved_back(offset);
+        let (motion, among) = (reference.continuation(t), Surroundings::of(&config.course));
+        // the first use of an offset on the last leg ends it with a straight run-in
+        let split = cause == Cause::Identified && k + 1 == legs.len() && !leg.run_in && offset != 0.0;
+        let request = within_gain(config.request(start, t), self.turning().gain);
+        if let Some((plan, run_in)) = split.then(|| run_in(&request, leg, offset, &motion, &among)).flatten() {
+            return Some(Attempt { t, cause, error: e, offset, plan: Ok(plan), run_in: Some(run_in) });
+        }
+        let mut request = request;
         request.goal = goal.moved_back(offset);
         request.tau = arrival - t;
         request.options.direction_mode = forced(path.spec.pass);
-        let plan = replan_clear_of(&request, path, &reference.continuation(t), &Surroundings::of(&config.course));
-        Some(Attempt { t, cause, error: e, offset, plan })
+        let plan = replan_clear_of(&request, path, &motion, &among);
+        Some(Attempt { t, cause, error: e, offset, plan, run_in: None })
     }
 
-    /// Takes the attempt's plan, if it made one; the next attempt counts from it either way.
+    /// Takes the attempt's plan, if it made one, and its run-in; the next attempt counts
+    /// from it either way.
     pub fn adopt(&mut self, attempt: &Attempt) {
         self.planned_at = attempt.t;
         if let (Ok(plan), Guide::Route(legs)) = (&attempt.plan, &mut self.guide) {
             let k = leg_at(legs, attempt.t);
-            let leg = &mut legs[k];
-            *leg = Leg::of(plan, leg.goal, leg.tau);
-            self.offset = attempt.offset;
+            let Leg { goal, tau, run_in, .. } = legs[k];
+            let Some(RunIn { from, plan: straight, offset: tracked }) = &attempt.run_in else {
+                legs[k] = Leg { run_in, ..Leg::of(plan, goal, tau, attempt.offset) };
+                return;
+            };
+            let share = straight.reference.tau;
+            legs[k] = Leg::of(plan, *from, tau - share, attempt.offset);
+            legs.insert(k + 1, Leg { run_in: true, ..Leg::of(straight, goal, share, *tracked) });
+        }
+    }
+
+    /// The turning-point offset c (m) the leg running at `t` was planned for.
+    #[inline]
+    fn offset_at(&self, t: f64) -> f64 {
+        match &self.guide {
+            Guide::Route(legs) => legs[leg_at(legs, t)].offset,
+            Guide::Goal(_) => 0.0,
         }
     }
 
@@ -556,22 +674,28 @@ impl Regulator {
         if let Some(index) = over(&config.goal, among.obstacles, among.robot_radius) {
             return Err(changed(Error::OverGoal { index, obstacle: among.obstacles[index] }));
         }
+        let gain = self.turning().gain;
         let Guide::Route(legs) = &mut self.guide else {
             self.guide = Guide::Goal(config.goal);
             return Ok(None);
         };
-        let (last, arrival, goal) = (legs.len() - 1, self.start_time + config.tau, config.goal.moved_back(self.offset));
-        let running = leg_at(legs, t) == last;
+        // a run-in not begun goes with the goal it led to: the leg before it ends the route again
+        let now = leg_at(legs, t);
+        let run_in = legs.len() > 1 && legs[legs.len() - 1].run_in && now + 1 < legs.len();
+        let (last, arrival) = (legs.len() - 1 - usize::from(run_in), self.start_time + config.tau);
+        let offset = legs[last].offset;
+        let goal = config.goal.moved_back(offset);
+        let running = now == last;
         // the last leg starts at the change, or at the last waypoint
         let (start, from) = match running {
-            true => (pose.moved_back(self.offset), t),
-            false => (legs[last - 1].goal.moved_back(self.offset), legs[last].reference.t0),
+            true => (pose.moved_back(offset), t),
+            false => (legs[last - 1].goal.moved_back(offset), legs[last].reference.t0),
         };
         let least = FINAL_WINDOW * config.tau;
         if arrival.is_nan() || arrival - from < least {
             return Err(changed(Error::ArrivalTooSoon { arrival, from, least }));
         }
-        let mut request = config.request(start, from);
+        let mut request = within_gain(config.request(start, from), gain);
         (request.goal, request.tau) = (goal, arrival - from);
         let plan = match running {
             true => {
@@ -586,10 +710,12 @@ impl Regulator {
             false => plan_along_clear_of(&request, &among)
                 .map_err(|e| changed(Error::Leg { leg: last + 1, legs: last + 1, error: e.into() }))?,
         };
-        // the leg's duration from its start: the final window's share
+        // the leg's duration from its start: the final window's share (a leg before a run-in
+        // ends it earlier by the run-in's duration, and starts when the leg it was split from did)
+        legs.truncate(last + 1);
         let leg = &mut legs[last];
         let begin = if running { leg.reference.t0 + leg.reference.tau - leg.tau } else { from };
-        *leg = Leg::of(&plan, config.goal, arrival - begin);
+        *leg = Leg::of(&plan, config.goal, arrival - begin, offset);
         if let Some(terminal) = self.terminal.as_mut() {
             terminal.goal = config.goal;
         }
@@ -611,7 +737,7 @@ impl Regulator {
     /// tracker's own estimate, which for STC (q, integrating sign(e) at k2) is coarser
     /// than a filter's.
     pub fn track_estimated(&self, t: f64, given: &Pose, disturbance: Option<(f64, f64)>) -> Tracking {
-        let pose = &given.moved_back(self.offset);
+        let pose = &given.moved_back(self.offset_at(t));
         let axes = frame(pose.theta);
         let mut point = self.point;
         let (z, z_d, z_d_dot, (heading, turn_rate)) = match &self.guide {

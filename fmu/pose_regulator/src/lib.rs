@@ -231,15 +231,19 @@ impl PoseRegulator {
     /// Logs a replan the step adopts; one that found no path kept the plan (an event,
     /// not an error).
     fn log_replan(attempt: &Attempt, estimate: Pose, log: &mut Log) {
-        let Attempt { t, cause, error, offset, plan } = attempt;
+        let Attempt { t, cause, error, offset, plan, run_in } = attempt;
         let (x, y, theta) = (estimate.x, estimate.y, estimate.theta);
         match plan {
             Ok(plan) => log.event(format_args!(
                 "replanned ({cause:?}, |e| = {error:.3e} m) at t = {t} s from ({x}, {y}, {theta} rad), the turning \
-                 point {offset} m behind: {} path, phi = {:.1} deg, {:.3} m",
+                 point {offset} m behind: {} path, phi = {:.1} deg, {:.3} m{}",
                 plan.chosen.spec.family.label(),
                 plan.chosen.start_angle().to_degrees(),
-                plan.chosen.length
+                plan.chosen.length,
+                run_in.as_ref().map_or(String::new(), |r| format!(
+                    ", to a straight run-in from ({}, {}) at t = {} s",
+                    r.from.x, r.from.y, r.plan.reference.t0
+                )),
             )),
             Err(e) => log.event(format_args!(
                 "no replan ({cause:?}, |e| = {error:.3e} m) at t = {t} s from ({x}, {y}, {theta} rad): {e}; keeping \
