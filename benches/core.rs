@@ -1,5 +1,5 @@
 //! Speed targets of the core: planning <= 50 us (with the shaped time law's profile of each
-//! candidate <= 1 ms), a warm replan <= 200 us, controller step <= 200 ns, a 30 s closed
+//! candidate <= 1 ms), a warm replan <= 200 us (and the run-in split's two), controller step <= 200 ns, a 30 s closed
 //! loop at 10 ms <= 2 ms; planning among 5 obstacles, and a goal change among them, <= 5 ms; and the bounded work of the
 //! worst admitted calls (<= 50 ms): the finest planning grid with the limits check, a huge
 //! plant step under a fast sinusoid; and the pose estimator's step with a late sample to
@@ -133,6 +133,38 @@ fn replanning(c: &mut Criterion) {
     });
 }
 
+/// The split of the last leg into a plan to the straight run-in and the run-in
+/// (`runtime::regulator::RunIn`), both warm replans: on a skid plant (turning by 0.3
+/// omega about a point 0.175 m behind the reported one), at the first point the
+/// identified offset makes it due.
+fn run_in(c: &mut Criterion) {
+    let limits = Limits { v_max: 1.0, omega_max: 2.0, ..Limits::default() };
+    let mut config = Config { goal: Pose::new(0.0, 0.0, 150f64.to_radians()), ..Config::default() };
+    config.planner.limits = limits;
+    let (h, offset, gain) = (0.01, 0.175, 0.3);
+    let mut pose = PAPER_START;
+    let (mut regulator, _) = Regulator::start(&config, pose, 0.0).unwrap();
+    let mut t = 0.0;
+    let split = loop {
+        if let Some(attempt) = regulator.replan_due(&config, t, &pose) {
+            if attempt.run_in.is_some() {
+                break t;
+            }
+            regulator.adopt(&attempt);
+        }
+        let tracking = regulator.track(t, &pose);
+        let w = regulator.command(&tracking);
+        regulator.advance(&tracking, h);
+        let pivot = posereg::robot::plant::arc(pose.moved_back(offset), w.v, gain * w.omega, h, Vec2::ZERO);
+        pose = pivot.moved_back(-offset);
+        t += h;
+        assert!(t < 10.0, "no run-in split in the first 10 s");
+    };
+    c.bench_function("replan: the run-in split of an identified skid steer (two warm replans)", |b| {
+        b.iter(|| regulator.replan_due(black_box(&config), split, black_box(&pose)).unwrap())
+    });
+}
+
 fn controller_step(c: &mut Criterion) {
     let vp = VirtualPoint { l: 0.1, direction: Direction::Forward };
     let sample = Sample::new(0.4, Vec2::new(0.01, -0.02), Vec2::new(0.1, 0.05), 0.3, 0.02);
@@ -225,6 +257,7 @@ criterion_group!(
     shaped,
     obstacles,
     replanning,
+    run_in,
     controller_step,
     closed_loop,
     worst_cases,

@@ -372,16 +372,21 @@ fn within_gain(mut request: Request, gain: f64) -> Request {
 /// turning-point offset c = `offset`) continuing its running `motion`, as a plan to the run-in's
 /// start, at rest there RUN_IN_SHARE of the leg's duration before its arrival, and the
 /// run-in from there (`RunIn`), both in the leg's direction; `None` when the leg has
-/// less than twice that time left, or either plan fails (the caller then replans the leg
-/// as it is). The plan to the run-in's start is warm-started from the leg's path as any
-/// replan, with the full search if that finds nothing (the goal it ends on moved).
+/// less than twice that time left or the plan to the run-in's start fails (the caller
+/// then replans the leg as it is), the run-in's error when it fails (the attempt's:
+/// the plan is kept, and the next attempt, after ERROR_SPACING, tries again: a step
+/// makes at most two replans). Both are warm-started replans (`planner::replan_clear_of`), never the full
+/// search, whose milliseconds a step cannot take: the plan to the run-in's start from the
+/// leg's path, the run-in from that plan's path (the cubic along the heading in its
+/// frame, to a goal straight ahead: the line), at rest at both ends (the continued law
+/// from rest is the quintic).
 fn run_in(
     request: &Request,
     leg: &Leg,
     offset: f64,
     motion: &Continuation,
     among: &Surroundings,
-) -> Option<(Plan, RunIn)> {
+) -> Option<Result<(Plan, RunIn), Error>> {
     let t = request.t0;
     let arrival = leg.reference.t0 + leg.reference.tau;
     let share = RUN_IN_SHARE * leg.tau;
@@ -401,13 +406,12 @@ fn run_in(
     let mut to_start = *request;
     (to_start.goal, to_start.tau) = (from.moved_back(offset), begin - t);
     to_start.options.direction_mode = forced(pass);
-    let approach = replan_clear_of(&to_start, &leg.path, motion, among)
-        .or_else(|_| plan_continuing_clear_of(&to_start, motion, among))
-        .ok()?;
+    let approach = replan_clear_of(&to_start, &leg.path, motion, among).ok()?;
     let (start, goal) = (from.moved_back(tracked), leg.goal.moved_back(tracked));
     let straight = Request { start, goal, t0: begin, tau: share, ..to_start };
-    let plan = plan_along_clear_of(&straight, among).ok()?;
-    Some((approach, RunIn { from, plan, offset: tracked }))
+    let rest = Continuation { speed: 0.0, acceleration: 0.0 };
+    let plan = replan_clear_of(&straight, &approach.chosen, &rest, among);
+    Some(plan.map(|plan| (approach, RunIn { from, plan, offset: tracked })))
 }
 
 /// What the controller steers by.
@@ -615,8 +619,12 @@ impl Regulator {
         // the first use of an offset on the last leg ends it with a straight run-in
         let split = cause == Cause::Identified && k + 1 == legs.len() && !leg.run_in && offset != 0.0;
         let request = within_gain(config.request(start, t), self.turning().gain);
-        if let Some((plan, run_in)) = split.then(|| run_in(&request, leg, offset, &motion, &among)).flatten() {
-            return Some(Attempt { t, cause, error: e, offset, plan: Ok(plan), run_in: Some(run_in) });
+        match split.then(|| run_in(&request, leg, offset, &motion, &among)).flatten() {
+            Some(Ok((plan, run_in))) => {
+                return Some(Attempt { t, cause, error: e, offset, plan: Ok(plan), run_in: Some(run_in) })
+            }
+            Some(Err(error)) => return Some(Attempt { t, cause, error: e, offset, plan: Err(error), run_in: None }),
+            None => {}
         }
         let mut request = request;
         request.goal = goal.moved_back(offset);
