@@ -50,17 +50,19 @@ impl Skid {
 }
 
 /// A run from the paper's start to (0, 0, `theta` deg) in 30 s at 10 ms on the `skid`
-/// plant, through `course`; the final (axle error m, heading error rad) of the reported
-/// point, and the regulator at the end.
+/// plant, through `course`, the goal changed to `change`'s pose at its time (s) if any;
+/// the final (axle error m, heading error rad) of the reported point, and the regulator
+/// at the end.
 fn skid_run_on(
     theta: f64,
     controller: ControllerKind,
     identify: Identification,
     skid: Skid,
     course: Course,
+    change: Option<(f64, Pose)>,
 ) -> (f64, f64, Regulator) {
     let limits = Limits { v_max: 1.0, omega_max: 2.0, ..Limits::default() };
-    let config = Config {
+    let mut config = Config {
         controller,
         goal: Pose::new(0.0, 0.0, theta.to_radians()),
         planner: Options { limits, ..Options::default() },
@@ -73,18 +75,23 @@ fn skid_run_on(
     let (mut regulator, _) = Regulator::start(&config, pose, 0.0).unwrap();
     for k in 0..steps {
         let t = k as f64 * h;
+        if let Some((_, goal)) = change.filter(|&(at, _)| k == (at / h).round() as usize) {
+            config.goal = goal;
+            regulator.retarget(&config, t, &pose).unwrap().unwrap();
+        }
         regulator.replan_if_due(&config, t, &pose);
         let tracking = regulator.track(t, &pose);
         let command = regulator.command(&tracking);
         regulator.advance(&tracking, h);
         pose = skid.step(pose, command.v, command.omega, h);
     }
-    (pose.position().norm(), wrap(pose.theta - config.goal.theta), regulator)
+    let goal = config.goal;
+    ((pose.position() - goal.position()).norm(), wrap(pose.theta - goal.theta), regulator)
 }
 
 /// `skid_run_on` with no slip and no waypoint: (axle error m, heading error rad).
 fn skid_run(theta: f64, controller: ControllerKind, identify: Identification) -> (f64, f64) {
-    let (position, heading, _) = skid_run_on(theta, controller, identify, Skid::Fixed, Course::default());
+    let (position, heading, _) = skid_run_on(theta, controller, identify, Skid::Fixed, Course::default(), None);
     (position, heading)
 }
 
@@ -121,7 +128,7 @@ fn a_skid_steer_whose_turning_point_moves_ends_on_the_goal_heading() {
     for controller in [ControllerKind::Pic, ControllerKind::Stc] {
         for theta in [0.0, 150.0, 220.0] {
             let (position, heading, regulator) =
-                skid_run_on(theta, controller, Identification::On, Skid::Moving, Course::default());
+                skid_run_on(theta, controller, Identification::On, Skid::Moving, Course::default(), None);
             let label = format!("{controller:?}, goal {theta} deg");
             println!("{label}: {:.3} mm, {:.3} deg", position * 1e3, heading.to_degrees());
             // the route ends with the straight run-in, at least RUN_IN_LENGTH l long; without
@@ -147,8 +154,27 @@ fn a_skid_steer_passes_a_waypoint_and_ends_on_the_goal() {
         ..Course::default()
     };
     for controller in [ControllerKind::Pic, ControllerKind::Stc] {
-        let (position, heading, _) = skid_run_on(0.0, controller, Identification::On, Skid::Fixed, course.clone());
+        let (position, heading, _) =
+            skid_run_on(0.0, controller, Identification::On, Skid::Fixed, course.clone(), None);
         println!("{controller:?}: {:.3} mm, {:.3} deg", position * 1e3, heading.to_degrees());
         assert!(position < 5e-3 && heading.abs() < 0.5f64.to_radians(), "{controller:?}: {position} m, {heading} rad");
+    }
+}
+
+#[test]
+fn a_goal_change_ends_with_a_run_in_to_the_new_goal() {
+    // changed at 5 s, after the first run-in's split, before that run-in begins (at 24 s:
+    // RUN_IN_SHARE of the 30 s before the arrival): it is dropped, and the new goal gets its own
+    let goal = Pose::new(0.5, -0.5, 90f64.to_radians());
+    for controller in [ControllerKind::Pic, ControllerKind::Stc] {
+        let change = Some((5.0, goal));
+        let (position, heading, regulator) =
+            skid_run_on(150.0, controller, Identification::On, Skid::Moving, Course::default(), change);
+        println!("{controller:?}: {:.3} mm, {:.3} deg", position * 1e3, heading.to_degrees());
+        let reference = regulator.reference().unwrap();
+        let end = reference.goal + reference.curve.point(1.0);
+        assert!((reference.t0 - 24.0).abs() < 1e-9, "{controller:?}: the last leg starts at {} s", reference.t0);
+        assert!((end - goal.position()).norm() < 0.2, "{controller:?}: the last leg ends at {end:?}");
+        assert!(position < 2e-3 && heading.abs() < 0.1f64.to_radians(), "{controller:?}: {position} m, {heading} rad");
     }
 }

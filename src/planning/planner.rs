@@ -371,12 +371,36 @@ pub fn replan_clear_of(
     from: &Continuation,
     among: &Surroundings,
 ) -> Result<Plan, Error> {
+    replan_near(request, &previous.spec, from, among)
+}
+
+/// Plans the straight leg from the request's start to its goal, which lie on the line of
+/// the start's heading (the run-in, `runtime::regulator::RunIn`), from rest: the cubic
+/// that leaves along the heading is the line, in the frame that turns the line farthest
+/// from the frame's axes (where the curves' singularities are), assessed with its
+/// neighbourhood as a replan's warm start (`replan_near`): a few candidates, never the
+/// whole search.
+pub fn plan_line(request: &Request, among: &Surroundings) -> Result<Plan, Error> {
+    // the distance of the line's angle in a frame from the frame's nearer axis
+    let off_axes = |frame: f64| {
+        let angle = (request.start.theta - frame).rem_euclid(PI / 2.0);
+        angle.min(PI / 2.0 - angle)
+    };
+    let frame =
+        (0..FRAMES).map(|k| k as f64 * FRAME_STEP).fold(0.0, |a, b| if off_axes(b) > off_axes(a) { b } else { a });
+    let phi = Some((request.start.theta - frame).rem_euclid(PI));
+    let spec = Spec { family: Family::Cy, phi, pass: Direction::Forward, frame };
+    replan_near(request, &spec, &Continuation { speed: 0.0, acceleration: 0.0 }, among)
+}
+
+/// A warm-started replan from the candidate `spec` (`replan`).
+fn replan_near(request: &Request, spec: &Spec, from: &Continuation, among: &Surroundings) -> Result<Plan, Error> {
     let task = Task::new(request, Some(*from), *among);
-    let mut candidates = task.neighbourhood(&previous.spec);
+    let mut candidates = task.neighbourhood(spec);
     let mut closest = f64::INFINITY;
     if select(&candidates).is_none() {
-        let along = (request.start.theta - previous.spec.frame).rem_euclid(PI);
-        task.frame(previous.spec.frame, Some(previous.spec.phi.unwrap_or(along)), &mut candidates, &mut closest);
+        let along = (request.start.theta - spec.frame).rem_euclid(PI);
+        task.frame(spec.frame, Some(spec.phi.unwrap_or(along)), &mut candidates, &mut closest);
     }
     if candidates.is_empty() {
         return Err(Error::StartOnGoal { distance: closest });

@@ -14,7 +14,7 @@ use crate::planning::course::Course;
 use crate::planning::error::Error;
 use crate::planning::obstacles::{over, Surroundings};
 use crate::planning::options::{DirectionMode, Follower, Options, PlannerKind, Request, Target};
-use crate::planning::planner::{plan_along_clear_of, plan_continuing_clear_of, replan_clear_of, Plan};
+use crate::planning::planner::{plan_along_clear_of, plan_continuing_clear_of, plan_line, replan_clear_of, Plan};
 use crate::planning::reference::{Continuation, Reference, Shape};
 use crate::planning::route::plan_course;
 use crate::robot::command::Command;
@@ -356,37 +356,21 @@ fn leg_at(legs: &[Leg], t: f64) -> usize {
     }
 }
 
-/// `request` on a vehicle whose omega gain was identified as `gain` (1: none used):
-/// omega is divided by g before the limits, so the vehicle turns at most g omega_max and
-/// changes its turn rate at most g alpha_max, and a plan must keep within those (the
-/// wheel-speed limit is left as it is).
-fn within_gain(mut request: Request, gain: f64) -> Request {
-    if gain != 1.0 {
-        let limits = &mut request.options.limits;
-        (limits.omega_max, limits.alpha_max) = (gain * limits.omega_max, gain * limits.alpha_max);
-    }
-    request
-}
-
 /// The last leg `leg`, replanned by `request` (from the turning point at its t0, for the
 /// turning-point offset c = `offset`) continuing its running `motion`, as a plan to the run-in's
 /// start, at rest there RUN_IN_SHARE of the leg's duration before its arrival, and the
 /// run-in from there (`RunIn`), both in the leg's direction; `None` when the leg has
-/// less than twice that time left or the plan to the run-in's start fails (the caller
-/// then replans the leg as it is), the run-in's error when it fails (the attempt's:
-/// the plan is kept, and the next attempt, after ERROR_SPACING, tries again: a step
-/// makes at most two replans). Both are warm-started replans (`planner::replan_clear_of`), never the full
-/// search, whose milliseconds a step cannot take: the plan to the run-in's start from the
-/// leg's path, the run-in from that plan's path (the cubic along the heading in its
-/// frame, to a goal straight ahead: the line), at rest at both ends (the continued law
-/// from rest is the quintic).
+/// less than twice that time left or either plan fails (the caller then replans the leg
+/// as it is). Never the full search, whose milliseconds a step cannot take: the run-in
+/// first (`planner::plan_line`, the line at rest at both ends: the quintic), then the
+/// plan to its start warm-started from the leg's path (`planner::replan_clear_of`).
 fn run_in(
     request: &Request,
     leg: &Leg,
     offset: f64,
     motion: &Continuation,
     among: &Surroundings,
-) -> Option<Result<(Plan, RunIn), Error>> {
+) -> Option<(Plan, RunIn)> {
     let t = request.t0;
     let arrival = leg.reference.t0 + leg.reference.tau;
     let share = RUN_IN_SHARE * leg.tau;
@@ -406,12 +390,19 @@ fn run_in(
     let mut to_start = *request;
     (to_start.goal, to_start.tau) = (from.moved_back(offset), begin - t);
     to_start.options.direction_mode = forced(pass);
-    let approach = replan_clear_of(&to_start, &leg.path, motion, among).ok()?;
     let (start, goal) = (from.moved_back(tracked), leg.goal.moved_back(tracked));
-    let straight = Request { start, goal, t0: begin, tau: share, ..to_start };
-    let rest = Continuation { speed: 0.0, acceleration: 0.0 };
-    let plan = replan_clear_of(&straight, &approach.chosen, &rest, among);
-    Some(plan.map(|plan| (approach, RunIn { from, plan, offset: tracked })))
+    let plan = plan_line(&Request { start, goal, t0: begin, tau: share, ..to_start }, among).ok()?;
+    let approach = replan_clear_of(&to_start, &leg.path, motion, among).ok()?;
+    Some((approach, RunIn { from, plan, offset: tracked }))
+}
+
+/// Replaces leg `k` of `legs` by `plan`, which ends at the start of `run_in`, for the
+/// turning-point offset `offset` (m), and the run-in after it (`RunIn`).
+fn split(legs: &mut Vec<Leg>, k: usize, plan: &Plan, run_in: &RunIn, offset: f64) {
+    let Leg { goal, tau, .. } = legs[k];
+    let share = run_in.plan.reference.tau;
+    legs[k] = Leg::of(plan, run_in.from, tau - share, offset);
+    legs.insert(k + 1, Leg { run_in: true, ..Leg::of(&run_in.plan, goal, share, run_in.offset) });
 }
 
 /// What the controller steers by.
@@ -435,8 +426,13 @@ enum Guide {
 ///   l ahead of the point the vehicle really turns about. It replans again whenever the
 ///   estimate moves by MIN_OFFSET from the c planned for (not in the final window, as
 ///   any replan; not for the paper's planner's controlled-point paths nor for the
-///   stabiliser, which keep c = 0);
+///   stabiliser, which keep c = 0). The first such replan of the last leg also splits
+///   it: a plan to a straight run-in, and the run-in to the goal (`RunIn`); every leg is
+///   tracked for the offset it was planned for (`Leg::offset`);
 /// - the gain g: every omega command is divided by g before the limits.
+///
+/// On a vehicle whose offset is used, the terminal law (`Settling`) does not act: turning
+/// on the spot moves a skid steer by centimetres (docs/real_vehicles.md 5 and 6).
 ///
 /// Below the thresholds nothing is used and no operation differs from a regulator
 /// without identification: an ideal unicycle's runs stay the same to the bit.
@@ -618,13 +614,9 @@ impl Regulator {
         let (motion, among) = (reference.continuation(t), Surroundings::of(&config.course));
         // the first use of an offset on the last leg ends it with a straight run-in
         let split = cause == Cause::Identified && k + 1 == legs.len() && !leg.run_in && offset != 0.0;
-        let request = within_gain(config.request(start, t), self.turning().gain);
-        match split.then(|| run_in(&request, leg, offset, &motion, &among)).flatten() {
-            Some(Ok((plan, run_in))) => {
-                return Some(Attempt { t, cause, error: e, offset, plan: Ok(plan), run_in: Some(run_in) })
-            }
-            Some(Err(error)) => return Some(Attempt { t, cause, error: e, offset, plan: Err(error), run_in: None }),
-            None => {}
+        let request = config.request(start, t);
+        if let Some((plan, run_in)) = split.then(|| run_in(&request, leg, offset, &motion, &among)).flatten() {
+            return Some(Attempt { t, cause, error: e, offset, plan: Ok(plan), run_in: Some(run_in) });
         }
         let mut request = request;
         request.goal = goal.moved_back(offset);
@@ -641,13 +633,10 @@ impl Regulator {
         if let (Ok(plan), Guide::Route(legs)) = (&attempt.plan, &mut self.guide) {
             let k = leg_at(legs, attempt.t);
             let Leg { goal, tau, run_in, .. } = legs[k];
-            let Some(RunIn { from, plan: straight, offset: tracked }) = &attempt.run_in else {
-                legs[k] = Leg { run_in, ..Leg::of(plan, goal, tau, attempt.offset) };
-                return;
-            };
-            let share = straight.reference.tau;
-            legs[k] = Leg::of(plan, *from, tau - share, attempt.offset);
-            legs.insert(k + 1, Leg { run_in: true, ..Leg::of(straight, goal, share, *tracked) });
+            match &attempt.run_in {
+                Some(run_in) => split(legs, k, plan, run_in, attempt.offset),
+                None => legs[k] = Leg { run_in, ..Leg::of(plan, goal, tau, attempt.offset) },
+            }
         }
     }
 
@@ -682,15 +671,14 @@ impl Regulator {
         if let Some(index) = over(&config.goal, among.obstacles, among.robot_radius) {
             return Err(changed(Error::OverGoal { index, obstacle: among.obstacles[index] }));
         }
-        let gain = self.turning().gain;
         let Guide::Route(legs) = &mut self.guide else {
             self.guide = Guide::Goal(config.goal);
             return Ok(None);
         };
         // a run-in not begun goes with the goal it led to: the leg before it ends the route again
         let now = leg_at(legs, t);
-        let run_in = legs.len() > 1 && legs[legs.len() - 1].run_in && now + 1 < legs.len();
-        let (last, arrival) = (legs.len() - 1 - usize::from(run_in), self.start_time + config.tau);
+        let dropped = legs.len() > 1 && legs[legs.len() - 1].run_in && now + 1 < legs.len();
+        let (last, arrival) = (legs.len() - 1 - usize::from(dropped), self.start_time + config.tau);
         let offset = legs[last].offset;
         let goal = config.goal.moved_back(offset);
         let running = now == last;
@@ -703,7 +691,7 @@ impl Regulator {
         if arrival.is_nan() || arrival - from < least {
             return Err(changed(Error::ArrivalTooSoon { arrival, from, least }));
         }
-        let mut request = within_gain(config.request(start, from), gain);
+        let mut request = config.request(start, from);
         (request.goal, request.tau) = (goal, arrival - from);
         let plan = match running {
             true => {
@@ -724,6 +712,16 @@ impl Regulator {
         let leg = &mut legs[last];
         let begin = if running { leg.reference.t0 + leg.reference.tau - leg.tau } else { from };
         *leg = Leg::of(&plan, config.goal, arrival - begin, offset);
+        // on an identified vehicle the new goal is reached by a run-in too, when it fits
+        let motion = leg.reference.continuation(t);
+        let split_off = (running && offset != 0.0).then(|| run_in(&request, leg, offset, &motion, &among)).flatten();
+        let plan = match split_off {
+            Some((approach, straight)) => {
+                split(legs, last, &approach, &straight, offset);
+                approach
+            }
+            _ => plan,
+        };
         if let Some(terminal) = self.terminal.as_mut() {
             terminal.goal = config.goal;
         }
@@ -796,16 +794,17 @@ impl Regulator {
         disturbance: Option<(f64, f64)>,
     ) -> Option<Settling> {
         let Terminal { goal, reach, least, most } = self.terminal?;
+        // not on a vehicle identified as turning about another point than the reported
+        // one: a skid steer turning on the spot moves it (`Regulator`'s doc)
+        if self.turning().offset != 0.0 {
+            return None;
+        }
         // the final goal only: after the last leg's arrival
         let reference = &self.last_leg()?.reference;
         let arrival = reference.t0 + reference.tau;
         if t < arrival {
             return None;
         }
-        // `pose` is the turning point, moved back by the identified offset, and `goal` the
-        // user's: on a skid steer (c beyond the reach) the law does not act. Measured with
-        // the goal moved back as well, so that it did: the Husky with motion capture ended
-        // within 10 mm and 1 deg in 10 runs of 24 instead of 19 (turning on the spot moves it)
         let offset = self.regulated_point(pose) - goal.position();
         let goal_axes = frame(goal.theta);
         // decided once, at the first point near the goal SHIFT_AFTER after the arrival
