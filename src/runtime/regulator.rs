@@ -360,8 +360,10 @@ fn leg_at(legs: &[Leg], t: f64) -> usize {
 /// turning-point offset c = `offset`) continuing its running `motion`, as a plan to the run-in's
 /// start, at rest there RUN_IN_SHARE of the leg's duration before its arrival, and the
 /// run-in from there (`RunIn`), both in the leg's direction; `None` when the leg has
-/// less than twice that time left or either plan fails (the caller then replans the leg
-/// as it is). Never the full search, whose milliseconds a step cannot take: the run-in
+/// less than twice that time left or the run-in fails (the caller then replans the leg
+/// as it is), the error when the plan to the run-in's start fails (the attempt's: the
+/// plan is kept, and tried again after ERROR_SPACING). Never the full search, whose
+/// milliseconds a step cannot take, and at most two warm replans a step: the run-in
 /// first (`planner::plan_line`, the line at rest at both ends: the quintic), then the
 /// plan to its start warm-started from the leg's path (`planner::replan_clear_of`).
 fn run_in(
@@ -370,7 +372,7 @@ fn run_in(
     offset: f64,
     motion: &Continuation,
     among: &Surroundings,
-) -> Option<(Plan, RunIn)> {
+) -> Option<Result<(Plan, RunIn), Error>> {
     let t = request.t0;
     let arrival = leg.reference.t0 + leg.reference.tau;
     let share = RUN_IN_SHARE * leg.tau;
@@ -392,8 +394,8 @@ fn run_in(
     to_start.options.direction_mode = forced(pass);
     let (start, goal) = (from.moved_back(tracked), leg.goal.moved_back(tracked));
     let plan = plan_line(&Request { start, goal, t0: begin, tau: share, ..to_start }, among).ok()?;
-    let approach = replan_clear_of(&to_start, &leg.path, motion, among).ok()?;
-    Some((approach, RunIn { from, plan, offset: tracked }))
+    let approach = replan_clear_of(&to_start, &leg.path, motion, among);
+    Some(approach.map(|approach| (approach, RunIn { from, plan, offset: tracked })))
 }
 
 /// Replaces leg `k` of `legs` by `plan`, which ends at the start of `run_in`, for the
@@ -615,8 +617,12 @@ impl Regulator {
         // the first use of an offset on the last leg ends it with a straight run-in
         let split = cause == Cause::Identified && k + 1 == legs.len() && !leg.run_in && offset != 0.0;
         let request = config.request(start, t);
-        if let Some((plan, run_in)) = split.then(|| run_in(&request, leg, offset, &motion, &among)).flatten() {
-            return Some(Attempt { t, cause, error: e, offset, plan: Ok(plan), run_in: Some(run_in) });
+        match split.then(|| run_in(&request, leg, offset, &motion, &among)).flatten() {
+            Some(Ok((plan, run_in))) => {
+                return Some(Attempt { t, cause, error: e, offset, plan: Ok(plan), run_in: Some(run_in) })
+            }
+            Some(Err(error)) => return Some(Attempt { t, cause, error: e, offset, plan: Err(error), run_in: None }),
+            None => {}
         }
         let mut request = request;
         request.goal = goal.moved_back(offset);
@@ -716,7 +722,7 @@ impl Regulator {
         let motion = leg.reference.continuation(t);
         let split_off = (running && offset != 0.0).then(|| run_in(&request, leg, offset, &motion, &among)).flatten();
         let plan = match split_off {
-            Some((approach, straight)) => {
+            Some(Ok((approach, straight))) => {
                 split(legs, last, &approach, &straight, offset);
                 approach
             }
