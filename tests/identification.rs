@@ -8,8 +8,8 @@
 use posereg::control::identification::Identification;
 use posereg::numerics::geometry::wrap;
 use posereg::planning::course::{Course, Waypoint};
-use posereg::runtime::regulator::RUN_IN_LENGTH;
-use posereg::{simulate, Config, ControllerKind, Limits, Options, Pose, Regulator, Scenario, PAPER_START};
+use posereg::runtime::regulator::{Tracking, PARK_REACH, RUN_IN_LENGTH};
+use posereg::{simulate, Command, Config, ControllerKind, Limits, Options, Pose, Regulator, Scenario, PAPER_START};
 
 /// The Husky of Bullet as the previous investigation measured it (notes/husky): c = 0.175 m, g = 0.3.
 const C: f64 = 0.175;
@@ -52,7 +52,7 @@ impl Skid {
 /// A run from the paper's start to (0, 0, `theta` deg) in 30 s at 10 ms on the `skid`
 /// plant, through `course`, the goal changed to `change`'s pose at its time (s) if any;
 /// the final (axle error m, heading error rad) of the reported point, and the regulator
-/// at the end.
+/// at the end; `observe` sees each step's time, tracking and command.
 fn skid_run_on(
     theta: f64,
     controller: ControllerKind,
@@ -60,6 +60,7 @@ fn skid_run_on(
     skid: Skid,
     course: Course,
     change: Option<(f64, Pose)>,
+    observe: &mut dyn FnMut(f64, &Tracking, Command),
 ) -> (f64, f64, Regulator) {
     let limits = Limits { v_max: 1.0, omega_max: 2.0, ..Limits::default() };
     let mut config = Config {
@@ -82,6 +83,7 @@ fn skid_run_on(
         regulator.replan_if_due(&config, t, &pose);
         let tracking = regulator.track(t, &pose);
         let command = regulator.command(&tracking);
+        observe(t, &tracking, command);
         regulator.advance(&tracking, h);
         pose = skid.step(pose, command.v, command.omega, h);
     }
@@ -91,7 +93,8 @@ fn skid_run_on(
 
 /// `skid_run_on` with no slip and no waypoint: (axle error m, heading error rad).
 fn skid_run(theta: f64, controller: ControllerKind, identify: Identification) -> (f64, f64) {
-    let (position, heading, _) = skid_run_on(theta, controller, identify, Skid::Fixed, Course::default(), None);
+    let (position, heading, _) =
+        skid_run_on(theta, controller, identify, Skid::Fixed, Course::default(), None, &mut |_, _, _| {});
     (position, heading)
 }
 
@@ -127,8 +130,15 @@ fn the_ideal_unicycle_runs_the_same_to_the_bit() {
 fn a_skid_steer_whose_turning_point_moves_ends_on_the_goal_heading() {
     for controller in [ControllerKind::Pic, ControllerKind::Stc] {
         for theta in [0.0, 150.0, 220.0] {
-            let (position, heading, regulator) =
-                skid_run_on(theta, controller, Identification::On, Skid::Moving, Course::default(), None);
+            let (position, heading, regulator) = skid_run_on(
+                theta,
+                controller,
+                Identification::On,
+                Skid::Moving,
+                Course::default(),
+                None,
+                &mut |_, _, _| {},
+            );
             let label = format!("{controller:?}, goal {theta} deg");
             println!("{label}: {:.3} mm, {:.3} deg", position * 1e3, heading.to_degrees());
             // the route ends with the straight run-in, at least RUN_IN_LENGTH l long; without
@@ -155,7 +165,7 @@ fn a_skid_steer_passes_a_waypoint_and_ends_on_the_goal() {
     };
     for controller in [ControllerKind::Pic, ControllerKind::Stc] {
         let (position, heading, _) =
-            skid_run_on(0.0, controller, Identification::On, Skid::Fixed, course.clone(), None);
+            skid_run_on(0.0, controller, Identification::On, Skid::Fixed, course.clone(), None, &mut |_, _, _| {});
         println!("{controller:?}: {:.3} mm, {:.3} deg", position * 1e3, heading.to_degrees());
         assert!(position < 5e-3 && heading.abs() < 0.5f64.to_radians(), "{controller:?}: {position} m, {heading} rad");
     }
@@ -168,13 +178,43 @@ fn a_goal_change_ends_with_a_run_in_to_the_new_goal() {
     let goal = Pose::new(0.5, -0.5, 90f64.to_radians());
     for controller in [ControllerKind::Pic, ControllerKind::Stc] {
         let change = Some((5.0, goal));
-        let (position, heading, regulator) =
-            skid_run_on(150.0, controller, Identification::On, Skid::Moving, Course::default(), change);
+        let (position, heading, regulator) = skid_run_on(
+            150.0,
+            controller,
+            Identification::On,
+            Skid::Moving,
+            Course::default(),
+            change,
+            &mut |_, _, _| {},
+        );
         println!("{controller:?}: {:.3} mm, {:.3} deg", position * 1e3, heading.to_degrees());
         let reference = regulator.reference().unwrap();
         let end = reference.goal + reference.curve.point(1.0);
         assert!((reference.t0 - 24.0).abs() < 1e-9, "{controller:?}: the last leg starts at {} s", reference.t0);
         assert!((end - goal.position()).norm() < 0.2, "{controller:?}: the last leg ends at {end:?}");
+        assert!(position < 2e-3 && heading.abs() < 0.1f64.to_radians(), "{controller:?}: {position} m, {heading} rad");
+    }
+}
+
+#[test]
+fn an_identified_skid_steer_parks_at_the_goal() {
+    // after the arrival (30 s) nothing is sent while z is within PARK_REACH of z_d: the
+    // integral states' values, sent at rest, kept the Husky creeping in Bullet
+    for controller in [ControllerKind::Pic, ControllerKind::Stc] {
+        let (mut parked, mut after) = (0, 0);
+        let mut observe = |t: f64, tracking: &Tracking, command: Command| {
+            if t >= 30.0 {
+                after += 1;
+                if (tracking.z - tracking.z_d).norm() <= PARK_REACH {
+                    parked += 1;
+                    assert_eq!(command, Command::default(), "{controller:?} at {t} s");
+                }
+            }
+        };
+        let (position, heading, _) =
+            skid_run_on(150.0, controller, Identification::On, Skid::Moving, Course::default(), None, &mut observe);
+        println!("{controller:?}: parked {parked} of the {after} steps after the arrival");
+        assert!(parked == after, "{controller:?}: parked {parked} of the {after} steps after the arrival");
         assert!(position < 2e-3 && heading.abs() < 0.1f64.to_radians(), "{controller:?}: {position} m, {heading} rad");
     }
 }

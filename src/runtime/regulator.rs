@@ -204,7 +204,8 @@ pub struct Tracking {
     pub sample: Sample,
     /// |z - z_d| exceeded MAX_CORRECTION.
     pub clipped: bool,
-    /// The errors the terminal law corrects, when it is due (`Settling`).
+    /// The errors the terminal law corrects, when it is due (`Settling`), or
+    /// `Settling::PARKED` (`PARK_REACH`).
     pub terminal: Option<Settling>,
     /// The controlled point's motion direction on the leg tracked: a route's next leg
     /// may take the other (`Regulator::advance` switches to it).
@@ -241,6 +242,19 @@ pub struct Settling {
     /// and `heading` are measured from; the step keeps a new one.
     pub shift: Option<Shift>,
 }
+
+impl Settling {
+    /// At rest: no command, the integral states held (`PARK_REACH`).
+    const PARKED: Settling = Settling { along: 0.0, heading: 0.0, hold: Command { v: 0.0, omega: 0.0 }, shift: None };
+}
+
+/// After the arrival, a vehicle whose identified turning-point offset is used parks
+/// while z is within this (m) of z_d: it is sent no command (its wheels at rest hold
+/// it) and the integral states hold. Tracking on, the integral states' values (a skid
+/// steer's slip read as a disturbance during the manoeuvres) kept it creeping at rest:
+/// the Husky's heading turned by up to 1.4 deg in the 2 s after tau with z within a
+/// millimetre of the goal. Beyond it (pushed away, or not there yet) it is tracked.
+pub const PARK_REACH: f64 = 2e-3;
 
 /// A sideways shift of the terminal law: a unicycle at rest cannot move sideways, and
 /// the lateral offset the tracker leaves at the end is the position estimate's lateral
@@ -434,7 +448,8 @@ enum Guide {
 /// - the gain g: every omega command is divided by g before the limits.
 ///
 /// On a vehicle whose offset is used, the terminal law (`Settling`) does not act: turning
-/// on the spot moves a skid steer by centimetres (docs/real_vehicles.md 5 and 6).
+/// on the spot moves a skid steer by centimetres (docs/real_vehicles.md 5 and 6); after
+/// the arrival such a vehicle parks instead while z is near z_d (`PARK_REACH`).
 ///
 /// Below the thresholds nothing is used and no operation differs from a regulator
 /// without identification: an ideal unicycle's runs stay the same to the bit.
@@ -799,10 +814,10 @@ impl Regulator {
         direction: Direction,
         disturbance: Option<(f64, f64)>,
     ) -> Option<Settling> {
-        let Terminal { goal, reach, least, most } = self.terminal?;
-        // not on a vehicle identified as turning about another point than the reported
-        // one: a skid steer turning on the spot moves it (`Regulator`'s doc)
-        if self.turning().offset != 0.0 {
+        // a vehicle identified as turning about another point than the reported one
+        // parks instead: turning on the spot moves a skid steer (`Regulator`'s doc)
+        let parks = self.turning().offset != 0.0;
+        if !parks && self.terminal.is_none() {
             return None;
         }
         // the final goal only: after the last leg's arrival
@@ -811,6 +826,10 @@ impl Regulator {
         if t < arrival {
             return None;
         }
+        if parks {
+            return (sample.e.norm_squared() <= PARK_REACH * PARK_REACH).then_some(Settling::PARKED);
+        }
+        let Terminal { goal, reach, least, most } = self.terminal?;
         let offset = self.regulated_point(pose) - goal.position();
         let goal_axes = frame(goal.theta);
         // decided once, at the first point near the goal SHIFT_AFTER after the arrival
