@@ -254,7 +254,7 @@ impl Settling {
 /// steer's slip read as a disturbance during the manoeuvres) kept it creeping at rest:
 /// the Husky's heading turned by up to 1.4 deg in the 2 s after tau with z within a
 /// millimetre of the goal. Beyond it (pushed away, or not there yet) it is tracked.
-pub const PARK_REACH: f64 = 2e-3;
+pub const PARK_REACH: f64 = 0.5e-3;
 
 /// A sideways shift of the terminal law: a unicycle at rest cannot move sideways, and
 /// the lateral offset the tracker leaves at the end is the position estimate's lateral

@@ -29,7 +29,7 @@ SSPS = {SENSED: (["regulator", "plant", "sensor"], 8, ["default", "motion_captur
            for v in ("Husky", "Pioneer3DX")}}
 STOP, STEP = 32.0, 0.01  # every set's: the .json beside each SSP says so
 # the Husky, compared on goal 150 deg (on goal 0 deg it ends 4 m off, where runs part ways:
-# test_vehicles.py), ends 1.2e-4 m and 0.09 deg from our master's run in simulate_ssp (the
+# test_vehicles.py), ends 4.5e-4 m and 0.12 deg from our master's run in simulate_ssp (the
 # Pioneer 3-DX within test_ssp's tolerances, on the default set)
 HUSKY_POSITION, HUSKY_HEADING_DEG = 1e-3, 0.5
 COMPARED = {"Husky": "goal_150", "Pioneer3DX": "default"}
