@@ -230,7 +230,7 @@ parameters! {
             "Noise standard deviation of the theta input, for the estimate, 0 = exact";
         Identify "identify": choice(Identification) = identify,
             "Identify the point the vehicle turns about and its omega gain, and track with them once significant \
-             (heading-exact planner)";
+             (heading-exact planner); a vehicle so identified ends with a straight run-in and parks at the goal";
         Waypoints "waypoints": text(Vec<Waypoint>) = course.waypoints,
             "Poses to reach at their times before the goal (m, m, deg, absolute s; empty = none)";
         Obstacles "obstacles": text(Vec<Obstacle>) = course.obstacles,
