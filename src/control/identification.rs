@@ -221,8 +221,7 @@ pub struct Identifier {
     min_blocks: f64,
     /// What `offset` and `gain` give, kept from when they last could change (a block
     /// completed, or the heading swept passed MIN_SWEEP): read at every step, they are
-    /// not recomputed there. Each keeps its last significant value when a block makes it
-    /// insignificant again (`sticky`).
+    /// not recomputed there.
     used: Turning,
     /// What `fitted` gives, kept from the last block.
     estimates: (f64, f64),
@@ -290,7 +289,7 @@ impl Identifier {
             changed = true;
         }
         if changed {
-            self.used = sticky(self.used, self.offset(), self.gain());
+            self.used = Turning { offset: self.offset(), gain: self.gain().unwrap_or(1.0) };
         }
     }
 
@@ -327,7 +326,7 @@ impl Identifier {
     }
 
     /// The offset and gain used (`offset`, `gain`; 1 for none): the unicycle until they
-    /// are significant, then the last significant values.
+    /// are significant.
     #[inline]
     pub fn turning(&self) -> Turning {
         self.used
@@ -348,17 +347,6 @@ impl Identifier {
         let g = if self.turn.spread() > 0.0 { self.turn.slope() } else { 1.0 };
         (c, g)
     }
-}
-
-/// The turning `used` updated by a block's `offset` (0: not significant) and `gain`
-/// (`None`: not significant): a fit once significant stays used at its last significant
-/// value. On the Husky in Bullet one block of heavy slip (accelerating to v_max behind a
-/// plan it could not follow) took the offset's fit below MIN_FIT for the rest of the run:
-/// the route was then tracked for the reported point and the approach to the run-in
-/// ended 35 deg off the goal's heading (four starts (-3, 1, -90 deg), STC: 1.6 deg off at
-/// the end). A vehicle that turned about another point does not stop doing so.
-fn sticky(used: Turning, offset: f64, gain: Option<f64>) -> Turning {
-    Turning { offset: if offset != 0.0 { offset } else { used.offset }, gain: gain.unwrap_or(used.gain) }
 }
 
 #[cfg(test)]
@@ -417,18 +405,17 @@ mod tests {
 
     #[test]
     fn what_is_used_is_what_the_fits_give_at_every_step() {
-        // the kept `used` against the fits recomputed (each kept at its last significant
-        // value), through the swept threshold and every block, on a skid steer and a
-        // unicycle, exact and sampled
+        // the kept `used` against the fits recomputed, through the swept threshold and
+        // every block, on a skid steer and a unicycle, exact and sampled
         for (c, g, sampled) in [(0.175, 0.5, false), (0.0, 1.0, false), (0.175, 0.5, true)] {
             let mut id = if sampled { Identifier::sampled() } else { Identifier::default() };
             let (mut x, mut y, mut theta, h) = (0.5, -0.2, 0.3, 0.01);
             let mut used = 0;
             for k in 0..2000 {
                 let (v, omega) = (0.3, 0.8 * (k as f64 * h * 0.7).sin());
-                let (u, before) = (frame(theta).0, id.turning());
+                let u = frame(theta).0;
                 id.observe(Pose::new(x + c * u.x, y + c * u.y, theta), u, omega, h);
-                let fresh = sticky(before, id.offset(), id.gain());
+                let fresh = Turning { offset: id.offset(), gain: id.gain().unwrap_or(1.0) };
                 assert_eq!(id.turning(), fresh, "step {k}");
                 assert_eq!(id.estimates(), id.fitted(), "step {k}");
                 used += usize::from(fresh != Turning::UNICYCLE);
@@ -439,16 +426,6 @@ mod tests {
             }
             assert_eq!(used > 0, c != 0.0, "c = {c}: used at {used} steps");
         }
-    }
-
-    #[test]
-    fn a_fit_once_significant_stays_used() {
-        let skid = Turning { offset: 0.175, gain: 0.3 };
-        assert_eq!(sticky(Turning::UNICYCLE, 0.0, None), Turning::UNICYCLE);
-        assert_eq!(sticky(Turning::UNICYCLE, 0.175, Some(0.3)), skid);
-        assert_eq!(sticky(skid, 0.0, None), skid);
-        assert_eq!(sticky(skid, 0.15, None), Turning { offset: 0.15, gain: 0.3 });
-        assert_eq!(sticky(skid, 0.0, Some(0.5)), Turning { offset: 0.175, gain: 0.5 });
     }
 
     #[test]
