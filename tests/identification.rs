@@ -8,8 +8,11 @@
 use posereg::control::identification::Identification;
 use posereg::numerics::geometry::wrap;
 use posereg::planning::course::{Course, Waypoint};
+use posereg::robot::plant::arc;
 use posereg::runtime::regulator::{Tracking, PARK_REACH, RUN_IN_LENGTH};
-use posereg::{simulate, Command, Config, ControllerKind, Limits, Options, Pose, Regulator, Scenario, PAPER_START};
+use posereg::{
+    simulate, Command, Config, ControllerKind, Limits, Options, Pose, Regulator, Scenario, Vec2, PAPER_START,
+};
 
 /// The Husky of Bullet as the previous investigation measured it (notes/husky): c = 0.175 m, g = 0.3.
 const C: f64 = 0.175;
@@ -41,11 +44,7 @@ impl Skid {
     /// offset(v) behind.
     fn step(self, p: Pose, v: f64, omega: f64, h: f64) -> Pose {
         let c = self.offset(v);
-        let pivot = p.moved_back(c);
-        let omega = G * omega;
-        let mid = pivot.theta + omega * h / 2.0;
-        let chord = v * h * if omega == 0.0 { 1.0 } else { (omega * h / 2.0).sin() / (omega * h / 2.0) };
-        Pose::new(pivot.x + chord * mid.cos(), pivot.y + chord * mid.sin(), pivot.theta + omega * h).moved_back(-c)
+        arc(p.moved_back(c), v, G * omega, h, Vec2::ZERO).moved_back(-c)
     }
 }
 

@@ -631,20 +631,18 @@ impl Regulator {
         let (motion, among) = (reference.continuation(t), Surroundings::of(&config.course));
         // the first use of an offset on the last leg ends it with a straight run-in
         let split = cause == Cause::Identified && k + 1 == legs.len() && !leg.run_in && offset != 0.0;
-        let request = config.request(start, t);
-        match split.then(|| run_in(&request, leg, offset, &motion, &among)).flatten() {
-            Some(Ok((plan, run_in))) => {
-                return Some(Attempt { t, cause, error: e, offset, plan: Ok(plan), run_in: Some(run_in) })
+        let mut request = config.request(start, t);
+        let (plan, run_in) = match split.then(|| run_in(&request, leg, offset, &motion, &among)).flatten() {
+            Some(Ok((plan, run_in))) => (Ok(plan), Some(run_in)),
+            Some(Err(error)) => (Err(error), None),
+            None => {
+                request.goal = goal.moved_back(offset);
+                request.tau = arrival - t;
+                request.options.direction_mode = forced(path.spec.pass);
+                (replan_clear_of(&request, path, &motion, &among), None)
             }
-            Some(Err(error)) => return Some(Attempt { t, cause, error: e, offset, plan: Err(error), run_in: None }),
-            None => {}
-        }
-        let mut request = request;
-        request.goal = goal.moved_back(offset);
-        request.tau = arrival - t;
-        request.options.direction_mode = forced(path.spec.pass);
-        let plan = replan_clear_of(&request, path, &motion, &among);
-        Some(Attempt { t, cause, error: e, offset, plan, run_in: None })
+        };
+        Some(Attempt { t, cause, error: e, offset, plan, run_in })
     }
 
     /// Takes the attempt's plan, if it made one, and its run-in; the next attempt counts
@@ -764,12 +762,16 @@ impl Regulator {
     /// tracker's own estimate, which for STC (q, integrating sign(e) at k2) is coarser
     /// than a filter's.
     pub fn track_estimated(&self, t: f64, given: &Pose, disturbance: Option<(f64, f64)>) -> Tracking {
-        let pose = &given.moved_back(self.offset_at(t));
+        // the leg running at t, found once: its offset moves the pose, its reference gives z_d
+        let leg = match &self.guide {
+            Guide::Route(legs) => Ok(&legs[leg_at(legs, t)]),
+            Guide::Goal(goal) => Err(goal),
+        };
+        let pose = &given.moved_back(leg.map_or(0.0, |leg| leg.offset));
         let axes = frame(pose.theta);
         let mut point = self.point;
-        let (z, z_d, z_d_dot, (heading, turn_rate)) = match &self.guide {
-            Guide::Route(legs) => {
-                let Leg { reference, path, .. } = &legs[leg_at(legs, t)];
+        let (z, z_d, z_d_dot, (heading, turn_rate)) = match leg {
+            Ok(Leg { reference, path, .. }) => {
                 point.direction = path.spec.pass;
                 let (z_d, z_d_dot) = reference.at(t);
                 match self.controller.gains().kind().steers_virtual_point() {
@@ -778,7 +780,7 @@ impl Regulator {
                     false => (pose.position(), z_d, z_d_dot, reference.heading(t)),
                 }
             }
-            Guide::Goal(goal) => (pose.position(), goal.position(), Vec2::ZERO, (goal.theta, 0.0)),
+            Err(goal) => (pose.position(), goal.position(), Vec2::ZERO, (goal.theta, 0.0)),
         };
         let e = z - z_d;
         // |e| only where it may exceed the limit: under 0.98 m^2 the root is below 1 m
