@@ -255,6 +255,11 @@ impl Settling {
 /// the Husky's heading turned by up to 1.4 deg in the 2 s after tau with z within a
 /// millimetre of the goal. Beyond it (pushed away, or not there yet) it is tracked.
 pub const PARK_REACH: f64 = 0.5e-3;
+/// The heading error (rad) a parked vehicle leaves.
+pub const PARK_TURN: f64 = 1e-3;
+/// How far from the goal (m) a vehicle that is no unicycle is parked after the arrival
+/// (or TERMINAL_REACH sigma_xy, if farther); beyond it, tracked.
+pub const PARK_RANGE: f64 = 10e-3;
 
 /// A sideways shift of the terminal law: a unicycle at rest cannot move sideways, and
 /// the lateral offset the tracker leaves at the end is the position estimate's lateral
@@ -790,7 +795,7 @@ impl Regulator {
         let e = if clipped { e * (MAX_CORRECTION / distance) } else { e };
         let sample = Sample { theta: pose.theta, e, z_d_dot, heading, turn_rate, axes };
         let direction = point.direction;
-        let terminal = self.settling(t, pose, &sample, direction, disturbance);
+        let terminal = self.settling(t, given, pose, &sample, direction, disturbance);
         let mut tracking = Tracking {
             pose: *given,
             z,
@@ -811,25 +816,25 @@ impl Regulator {
     fn settling(
         &self,
         t: f64,
+        given: &Pose,
         pose: &Pose,
         sample: &Sample,
         direction: Direction,
         disturbance: Option<(f64, f64)>,
     ) -> Option<Settling> {
-        // a vehicle identified as turning about another point than the reported one
-        // parks instead: turning on the spot moves a skid steer (`Regulator`'s doc)
-        let parks = self.turning().offset != 0.0;
+        // a vehicle that is no unicycle parks instead (`Regulator`'s doc)
+        let parks = self.not_a_unicycle();
         if !parks && self.terminal.is_none() {
             return None;
         }
         // the final goal only: after the last leg's arrival
-        let reference = &self.last_leg()?.reference;
+        let Leg { reference, goal, .. } = self.last_leg()?;
         let arrival = reference.t0 + reference.tau;
         if t < arrival {
             return None;
         }
         if parks {
-            return (sample.e.norm_squared() <= PARK_REACH * PARK_REACH).then_some(Settling::PARKED);
+            return self.parking(given, goal);
         }
         let Terminal { goal, reach, least, most } = self.terminal?;
         let offset = self.regulated_point(pose) - goal.position();
@@ -862,6 +867,24 @@ impl Regulator {
         };
         let along = sample.axes.0.dot(from_reference);
         Some(Settling { along, heading: wrap(wrap(pose.theta - goal.theta) - reference_heading), hold, shift })
+    }
+
+    /// The terminal law's errors of a vehicle that is no unicycle at `given` (the pose
+    /// as reported) from `goal`, which it parks on (`PARK_REACH`); `None` beyond
+    /// `PARK_RANGE` (m).
+    fn parking(&self, given: &Pose, goal: &Pose) -> Option<Settling> {
+        let offset = given.position() - goal.position();
+        let range = self.terminal.map_or(PARK_RANGE, |t| t.reach.max(PARK_RANGE));
+        if !(offset.norm_squared() <= range * range) {
+            return None;
+        }
+        let along = frame(given.theta).0.dot(offset);
+        let heading = wrap(given.theta - goal.theta);
+        Some(Settling {
+            along: if along.abs() > PARK_REACH { along } else { 0.0 },
+            heading: if heading.abs() > PARK_TURN { heading } else { 0.0 },
+            ..Settling::PARKED
+        })
     }
 
     /// Commands for the tracking state, within the limits (`Tracking::sent`, computed
@@ -956,6 +979,12 @@ impl Regulator {
     }
 
     /// The route's last leg, which ends on the goal; `None` for the stabiliser.
+    /// Whether the vehicle was found to be no unicycle: an estimate is used, or was when
+    /// the last leg was split for a run-in (a fit can fall below its thresholds at rest).
+    fn not_a_unicycle(&self) -> bool {
+        self.turning() != Turning::UNICYCLE || self.last_leg().is_some_and(|leg| leg.run_in)
+    }
+
     fn last_leg(&self) -> Option<&Leg> {
         match &self.guide {
             Guide::Route(legs) => legs.last(),
