@@ -982,7 +982,7 @@ impl Regulator {
     /// Whether the vehicle was found to be no unicycle: an estimate is used, or was when
     /// the last leg was split for a run-in (a fit can fall below its thresholds at rest).
     fn not_a_unicycle(&self) -> bool {
-        self.turning() != Turning::UNICYCLE || self.last_leg().is_some_and(|leg| leg.run_in)
+        self.turning().offset != 0.0 || self.last_leg().is_some_and(|leg| leg.run_in)
     }
 
     fn last_leg(&self) -> Option<&Leg> {
