@@ -9,7 +9,7 @@ use posereg::control::identification::Identification;
 use posereg::numerics::geometry::wrap;
 use posereg::planning::course::{Course, Waypoint};
 use posereg::robot::plant::arc;
-use posereg::runtime::regulator::{Tracking, PARK_REACH, RUN_IN_LENGTH};
+use posereg::runtime::regulator::{Tracking, PARK_RANGE, PARK_TURN, RUN_IN_LENGTH};
 use posereg::{
     simulate, Command, Config, ControllerKind, Limits, Options, Pose, Regulator, Scenario, Vec2, PAPER_START,
 };
@@ -51,7 +51,8 @@ impl Skid {
 /// A run from the paper's start to (0, 0, `theta` deg) in 30 s at 10 ms on the `skid`
 /// plant, through `course`, the goal changed to `change`'s pose at its time (s) if any;
 /// the final (axle error m, heading error rad) of the reported point, and the regulator
-/// at the end; `observe` sees each step's time, tracking and command.
+/// at the end; `observe` sees each step's time, tracking and command, and may move the
+/// robot (a push).
 fn skid_run_on(
     theta: f64,
     controller: ControllerKind,
@@ -59,7 +60,7 @@ fn skid_run_on(
     skid: Skid,
     course: Course,
     change: Option<(f64, Pose)>,
-    observe: &mut dyn FnMut(f64, &Tracking, Command),
+    observe: &mut dyn FnMut(f64, &Tracking, Command, &mut Pose),
 ) -> (f64, f64, Regulator) {
     let limits = Limits { v_max: 1.0, omega_max: 2.0, ..Limits::default() };
     let mut config = Config {
@@ -82,7 +83,7 @@ fn skid_run_on(
         regulator.replan_if_due(&config, t, &pose);
         let tracking = regulator.track(t, &pose);
         let command = regulator.command(&tracking);
-        observe(t, &tracking, command);
+        observe(t, &tracking, command, &mut pose);
         regulator.advance(&tracking, h);
         pose = skid.step(pose, command.v, command.omega, h);
     }
@@ -93,7 +94,7 @@ fn skid_run_on(
 /// `skid_run_on` with no slip and no waypoint: (axle error m, heading error rad).
 fn skid_run(theta: f64, controller: ControllerKind, identify: Identification) -> (f64, f64) {
     let (position, heading, _) =
-        skid_run_on(theta, controller, identify, Skid::Fixed, Course::default(), None, &mut |_, _, _| {});
+        skid_run_on(theta, controller, identify, Skid::Fixed, Course::default(), None, &mut |_, _, _, _| {});
     (position, heading)
 }
 
@@ -136,7 +137,7 @@ fn a_skid_steer_whose_turning_point_moves_ends_on_the_goal_heading() {
                 Skid::Moving,
                 Course::default(),
                 None,
-                &mut |_, _, _| {},
+                &mut |_, _, _, _| {},
             );
             let label = format!("{controller:?}, goal {theta} deg");
             println!("{label}: {:.3} mm, {:.3} deg", position * 1e3, heading.to_degrees());
@@ -164,7 +165,7 @@ fn a_skid_steer_passes_a_waypoint_and_ends_on_the_goal() {
     };
     for controller in [ControllerKind::Pic, ControllerKind::Stc] {
         let (position, heading, _) =
-            skid_run_on(0.0, controller, Identification::On, Skid::Fixed, course.clone(), None, &mut |_, _, _| {});
+            skid_run_on(0.0, controller, Identification::On, Skid::Fixed, course.clone(), None, &mut |_, _, _, _| {});
         println!("{controller:?}: {:.3} mm, {:.3} deg", position * 1e3, heading.to_degrees());
         assert!(position < 5e-3 && heading.abs() < 0.5f64.to_radians(), "{controller:?}: {position} m, {heading} rad");
     }
@@ -184,7 +185,7 @@ fn a_goal_change_ends_with_a_run_in_to_the_new_goal() {
             Skid::Moving,
             Course::default(),
             change,
-            &mut |_, _, _| {},
+            &mut |_, _, _, _| {},
         );
         println!("{controller:?}: {:.3} mm, {:.3} deg", position * 1e3, heading.to_degrees());
         let reference = regulator.reference().unwrap();
@@ -197,23 +198,29 @@ fn a_goal_change_ends_with_a_run_in_to_the_new_goal() {
 
 #[test]
 fn an_identified_skid_steer_parks_at_the_goal() {
-    // after the arrival (30 s) nothing is sent while z is within PARK_REACH of z_d: the
-    // integral states' values, sent at rest, kept the Husky creeping in Bullet
+    // after the arrival (30 s) the vehicle is parked, never tracked: turning on the spot
+    // to chase a lateral error of z moves a skid steer, and the integral states' values,
+    // sent at rest, kept the Husky creeping in Bullet. Nudged at 30.1 s by 1 deg and 4 mm
+    // sideways, it turns back onto the goal's heading and leaves the lateral offset.
+    let (push_at, turn, sideways) = (30.1, 1f64.to_radians(), 4e-3);
     for controller in [ControllerKind::Pic, ControllerKind::Stc] {
-        let (mut parked, mut after) = (0, 0);
-        let mut observe = |t: f64, tracking: &Tracking, command: Command| {
+        let (mut tracked, mut last) = (0, None);
+        let mut observe = |t: f64, tracking: &Tracking, command: Command, pose: &mut Pose| {
             if t >= 30.0 {
-                after += 1;
-                if (tracking.z - tracking.z_d).norm() <= PARK_REACH {
-                    parked += 1;
-                    assert_eq!(command, Command::default(), "{controller:?} at {t} s");
-                }
+                tracked += tracking.terminal.is_none() as usize;
+                last = Some(command);
+            }
+            if (t - push_at).abs() < 1e-9 {
+                let across = Vec2::new(-pose.theta.sin(), pose.theta.cos()) * sideways;
+                *pose = Pose::new(pose.x + across.x, pose.y + across.y, pose.theta + turn);
             }
         };
         let (position, heading, _) =
             skid_run_on(150.0, controller, Identification::On, Skid::Moving, Course::default(), None, &mut observe);
-        println!("{controller:?}: parked {parked} of the {after} steps after the arrival");
-        assert!(parked == after, "{controller:?}: parked {parked} of the {after} steps after the arrival");
-        assert!(position < 2e-3 && heading.abs() < 0.1f64.to_radians(), "{controller:?}: {position} m, {heading} rad");
+        println!("{controller:?}: {position} m, {heading} rad; tracked {tracked} steps after the arrival");
+        assert_eq!(tracked, 0, "{controller:?}: tracked after the arrival");
+        assert_eq!(last, Some(Command::default()), "{controller:?}: still moving at the end");
+        assert!(heading.abs() < 2.0 * PARK_TURN, "{controller:?}: {heading} rad");
+        assert!(position < PARK_RANGE, "{controller:?}: {position} m");
     }
 }

@@ -204,8 +204,8 @@ pub struct Tracking {
     pub sample: Sample,
     /// |z - z_d| exceeded MAX_CORRECTION.
     pub clipped: bool,
-    /// The errors the terminal law corrects, when it is due (`Settling`), or
-    /// `Settling::PARKED` (`PARK_REACH`).
+    /// The errors the terminal law corrects, when it is due (`Settling`), or the
+    /// parking's (`Regulator::parking`).
     pub terminal: Option<Settling>,
     /// The controlled point's motion direction on the leg tracked: a route's next leg
     /// may take the other (`Regulator::advance` switches to it).
@@ -244,21 +244,21 @@ pub struct Settling {
 }
 
 impl Settling {
-    /// At rest: no command, the integral states held (`PARK_REACH`).
+    /// At rest: no command, the integral states held (`Regulator::parking`).
     const PARKED: Settling = Settling { along: 0.0, heading: 0.0, hold: Command { v: 0.0, omega: 0.0 }, shift: None };
 }
 
-/// After the arrival, a vehicle whose identified turning-point offset is used parks
-/// while z is within this (m) of z_d: it is sent no command (its wheels at rest hold
-/// it) and the integral states hold. Tracking on, the integral states' values (a skid
-/// steer's slip read as a disturbance during the manoeuvres) kept it creeping at rest:
-/// the Husky's heading turned by up to 1.4 deg in the 2 s after tau with z within a
-/// millimetre of the goal. Beyond it (pushed away, or not there yet) it is tracked.
+/// The along error (m) a parked vehicle leaves (`Regulator::parking`). A skid steer is
+/// not tracked at rest: the integral states' values (its slip read as a disturbance
+/// during the manoeuvres) kept the Husky creeping, its heading turning by up to 1.4 deg
+/// in the 2 s after tau with z within a millimetre of the goal, and chasing a lateral
+/// error of z by turning on the spot moved it by millimetres, with omega at its limit
+/// (the gain's division), out of the terminal law's reach, then tracked at rest.
 pub const PARK_REACH: f64 = 0.5e-3;
 /// The heading error (rad) a parked vehicle leaves.
 pub const PARK_TURN: f64 = 1e-3;
-/// How far from the goal (m) a vehicle that is no unicycle is parked after the arrival
-/// (or TERMINAL_REACH sigma_xy, if farther); beyond it, tracked.
+/// How far from the goal (m) a vehicle parks after the arrival (or TERMINAL_REACH
+/// sigma_xy, if farther); beyond it, it is tracked.
 pub const PARK_RANGE: f64 = 10e-3;
 
 /// A sideways shift of the terminal law: a unicycle at rest cannot move sideways, and
@@ -452,9 +452,10 @@ enum Guide {
 ///   tracked for the offset it was planned for (`Leg::offset`);
 /// - the gain g: every omega command is divided by g before the limits.
 ///
-/// On a vehicle whose offset is used, the terminal law (`Settling`) does not act: turning
-/// on the spot moves a skid steer by centimetres (docs/real_vehicles.md 5 and 6); after
-/// the arrival such a vehicle parks instead while z is near z_d (`PARK_REACH`).
+/// On a vehicle whose offset is used, or was when the route's run-in was planned, the
+/// terminal law (`Settling`) does not act: turning on the spot moves a skid steer by
+/// centimetres (docs/real_vehicles.md 5 to 7); after the arrival such a vehicle parks
+/// instead (`Regulator::parking`).
 ///
 /// Below the thresholds nothing is used and no operation differs from a regulator
 /// without identification: an ideal unicycle's runs stay the same to the bit.
@@ -822,8 +823,8 @@ impl Regulator {
         direction: Direction,
         disturbance: Option<(f64, f64)>,
     ) -> Option<Settling> {
-        // a vehicle that is no unicycle parks instead (`Regulator`'s doc)
-        let parks = self.not_a_unicycle();
+        // a skid steer parks instead (`Regulator`'s doc)
+        let parks = self.parks();
         if !parks && self.terminal.is_none() {
             return None;
         }
@@ -869,9 +870,12 @@ impl Regulator {
         Some(Settling { along, heading: wrap(wrap(pose.theta - goal.theta) - reference_heading), hold, shift })
     }
 
-    /// The terminal law's errors of a vehicle that is no unicycle at `given` (the pose
-    /// as reported) from `goal`, which it parks on (`PARK_REACH`); `None` beyond
-    /// `PARK_RANGE` (m).
+    /// The errors a parking vehicle (`Regulator::parks`) corrects at `given` (the pose as
+    /// reported) after the arrival on `goal`, as the terminal law does with no command
+    /// held: its along error beyond PARK_REACH and its heading error beyond PARK_TURN,
+    /// its lateral offset left; none of them, `Settling::PARKED`. `None` (tracked)
+    /// beyond PARK_RANGE, or TERMINAL_REACH sigma_xy if farther: pushed away, or not
+    /// there yet.
     fn parking(&self, given: &Pose, goal: &Pose) -> Option<Settling> {
         let offset = given.position() - goal.position();
         let range = self.terminal.map_or(PARK_RANGE, |t| t.reach.max(PARK_RANGE));
@@ -978,13 +982,15 @@ impl Regulator {
         self.reference().map(|r| r.t0 + r.tau)
     }
 
-    /// The route's last leg, which ends on the goal; `None` for the stabiliser.
-    /// Whether the vehicle was found to be no unicycle: an estimate is used, or was when
-    /// the last leg was split for a run-in (a fit can fall below its thresholds at rest).
-    fn not_a_unicycle(&self) -> bool {
+    /// Whether the vehicle parks after the arrival (`Regulator::parking`): its identified
+    /// offset is used, or was when the last leg was split for a run-in (at rest the fit
+    /// can fall below its thresholds). Not on a gain alone: a unicycle whose actuators
+    /// lag reads one, and where a real disturbance acts the commands at rest must cancel it.
+    fn parks(&self) -> bool {
         self.turning().offset != 0.0 || self.last_leg().is_some_and(|leg| leg.run_in)
     }
 
+    /// The route's last leg, which ends on the goal; `None` for the stabiliser.
     fn last_leg(&self) -> Option<&Leg> {
         match &self.guide {
             Guide::Route(legs) => legs.last(),
