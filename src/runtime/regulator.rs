@@ -879,7 +879,9 @@ impl Regulator {
     fn parking(&self, given: &Pose, goal: &Pose) -> Option<Settling> {
         let offset = given.position() - goal.position();
         let range = self.terminal.map_or(PARK_RANGE, |t| t.reach.max(PARK_RANGE));
-        if !(offset.norm_squared() <= range * range) {
+        // a pose that is not finite is not near
+        let near = offset.norm_squared() <= range * range;
+        if !near {
             return None;
         }
         let along = frame(given.theta).0.dot(offset);
