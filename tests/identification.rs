@@ -201,7 +201,8 @@ fn an_identified_skid_steer_parks_at_the_goal() {
     // after the arrival (30 s) the vehicle is parked, never tracked: turning on the spot
     // to chase a lateral error of z moves a skid steer, and the integral states' values,
     // sent at rest, kept the Husky creeping in Bullet. Nudged at 30.1 s by 1 deg and 4 mm
-    // sideways, it turns back onto the goal's heading and leaves the lateral offset.
+    // sideways, it turns back onto the goal's heading (about its turning point, which
+    // moves it sideways too) and is not tracked: the lateral offset is not chased.
     let (push_at, turn, sideways) = (30.1, 1f64.to_radians(), 4e-3);
     for controller in [ControllerKind::Pic, ControllerKind::Stc] {
         let (mut tracked, mut last) = (0, None);
