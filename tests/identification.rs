@@ -6,7 +6,7 @@
 //! (`runtime::regulator::RunIn`) brings the heading onto the goal's.
 
 use posereg::control::identification::Identification;
-use posereg::numerics::geometry::wrap;
+use posereg::numerics::geometry::{frame, wrap};
 use posereg::planning::course::{Course, Waypoint};
 use posereg::robot::plant::arc;
 use posereg::runtime::regulator::{Tracking, PARK_RANGE, PARK_TURN, RUN_IN_LENGTH};
@@ -212,7 +212,7 @@ fn an_identified_skid_steer_parks_at_the_goal() {
                 last = Some(command);
             }
             if (t - push_at).abs() < 1e-9 {
-                let across = Vec2::new(-pose.theta.sin(), pose.theta.cos()) * sideways;
+                let across = frame(pose.theta).1 * sideways;
                 *pose = Pose::new(pose.x + across.x, pose.y + across.y, pose.theta + turn);
             }
         };

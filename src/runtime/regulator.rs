@@ -823,19 +823,19 @@ impl Regulator {
         direction: Direction,
         disturbance: Option<(f64, f64)>,
     ) -> Option<Settling> {
+        // the final goal only: after the last leg's arrival
+        let last = self.last_leg()?;
         // a skid steer parks instead (`Regulator`'s doc)
-        let parks = self.parks();
+        let parks = self.parks(last);
         if !parks && self.terminal.is_none() {
             return None;
         }
-        // the final goal only: after the last leg's arrival
-        let Leg { reference, goal, .. } = self.last_leg()?;
-        let arrival = reference.t0 + reference.tau;
+        let arrival = last.reference.t0 + last.reference.tau;
         if t < arrival {
             return None;
         }
         if parks {
-            return self.parking(given, goal);
+            return self.parking(given, sample.axes.0, &last.goal);
         }
         let Terminal { goal, reach, least, most } = self.terminal?;
         let offset = self.regulated_point(pose) - goal.position();
@@ -871,12 +871,13 @@ impl Regulator {
     }
 
     /// The errors a parking vehicle (`Regulator::parks`) corrects at `given` (the pose as
-    /// reported) after the arrival on `goal`, as the terminal law does with no command
+    /// reported, `heading` its u(theta), which the tracker has computed already) after
+    /// the arrival on `goal`, as the terminal law does with no command
     /// held: its along error beyond PARK_REACH and its heading error beyond PARK_TURN,
     /// its lateral offset left; none of them, `Settling::PARKED`. `None` (tracked)
     /// beyond PARK_RANGE, or TERMINAL_REACH sigma_xy if farther: pushed away, or not
     /// there yet.
-    fn parking(&self, given: &Pose, goal: &Pose) -> Option<Settling> {
+    fn parking(&self, given: &Pose, heading: Vec2, goal: &Pose) -> Option<Settling> {
         let offset = given.position() - goal.position();
         let range = self.terminal.map_or(PARK_RANGE, |t| t.reach.max(PARK_RANGE));
         // a pose that is not finite is not near
@@ -884,7 +885,7 @@ impl Regulator {
         if !near {
             return None;
         }
-        let along = frame(given.theta).0.dot(offset);
+        let along = heading.dot(offset);
         let heading = wrap(given.theta - goal.theta);
         Some(Settling {
             along: if along.abs() > PARK_REACH { along } else { 0.0 },
@@ -984,12 +985,13 @@ impl Regulator {
         self.reference().map(|r| r.t0 + r.tau)
     }
 
-    /// Whether the vehicle parks after the arrival (`Regulator::parking`): its identified
-    /// offset is used, or was when the last leg was split for a run-in (at rest the fit
+    /// Whether the vehicle parks after the arrival (`Regulator::parking`) on `last`, the
+    /// route's last leg: its identified offset is used, or was when that leg was split
+    /// off for the run-in (at rest the fit
     /// can fall below its thresholds). Not on a gain alone: a unicycle whose actuators
     /// lag reads one, and where a real disturbance acts the commands at rest must cancel it.
-    fn parks(&self) -> bool {
-        self.turning().offset != 0.0 || self.last_leg().is_some_and(|leg| leg.run_in)
+    fn parks(&self, last: &Leg) -> bool {
+        self.turning().offset != 0.0 || last.run_in
     }
 
     /// The route's last leg, which ends on the goal; `None` for the stabiliser.
