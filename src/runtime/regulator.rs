@@ -123,13 +123,19 @@ pub struct Attempt {
 /// turns about.
 ///
 /// The point tracked there: of the reported point and the identified turning point, the
-/// one farther back in the direction of travel (offset min(c, 0) forward, max(c, 0)
-/// backward), so that z leads both by at least l. The fitted c is a turning manoeuvre's
+/// one farther back in the direction of travel, so that z leads both by at least l;
+/// driving backward with c > 0, z leads the turning point by l + c, as it does driving
+/// forward (offset min(c, 0) forward, 2 max(c, 0) backward). With a lead of l alone
+/// backward, drawn pair 7 of the larger Husky table (PIC) came to rest 12 deg off the
+/// line at the run-in's start and swung to 57 deg past it while z stayed within 3 cm of
+/// its reference (44 mm and 12 deg off at the end; 1.0 mm and 0.06 deg with l + c). The
+/// same lead forward where c < 0 (a fit of the early manoeuvres) ended drawn pair 19
+/// (STC, motion capture) 14 mm off instead of 7.6 mm. The fitted c is a turning manoeuvre's
 /// (the Husky's was 0.07 to 0.23 m as it moved, 0.13 to 0.23 m turning on the spot):
 /// driving straight the vehicle may turn about a point nearer the reported one, and z
 /// at l ahead of the fitted point, 0.07 m behind the reported one, then trails it (the
 /// heading drifted by 10 deg along the run-in while z stayed within 3 mm of its line).
-/// So d is between l and l + |c|, and the run-in RUN_IN_LENGTH (l + |c|) long.
+/// So d is between l and l + |c| (l + c backward), and the run-in RUN_IN_LENGTH (l + |c|) long.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunIn {
     pub from: Pose,
@@ -401,10 +407,11 @@ fn run_in(
     }
     let pass = leg.path.spec.pass;
     // the point of the reported one and the turning point that is the farther back in
-    // the direction of travel: the controlled point is then at least l ahead of both
+    // the direction of travel: the controlled point is then at least l ahead of both,
+    // and backward l + c ahead of the turning point, as forward (`RunIn`)
     let tracked = match pass {
         Direction::Forward => offset.min(0.0),
-        Direction::Backward => offset.max(0.0),
+        Direction::Backward => 2.0 * offset.max(0.0),
     };
     let back = frame(leg.goal.theta).0 * (pass.sign() * RUN_IN_LENGTH * (request.l + offset.abs()));
     let from = Pose::new(leg.goal.x - back.x, leg.goal.y - back.y, leg.goal.theta);
