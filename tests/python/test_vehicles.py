@@ -20,7 +20,7 @@ VEHICLES = paths.FMU_DIR / "vehicles"
 NAMES = ("Husky", "Pioneer3DX")
 # (vehicle, goal deg): measured (axle mm, heading deg) -> bounds (mm, |deg|), with the
 # defaults (identification on):
-#   Husky 0: 0.43 mm, -0.10 deg; Husky 150: 0.17 mm, -0.06 deg (identify=0: 3960 mm,
+#   Husky 0: 0.078 mm, -0.015 deg; Husky 150: 0.080 mm, -0.006 deg (identify=0: 3960 mm,
 #   -27.0 deg and 11.8 mm, +6.79 deg);
 #   Pioneer3DX 0: 0.007 mm, 0.001 deg; Pioneer3DX 150: 0.06 mm, -0.03 deg (the same with identify=0).
 BOUNDS = {("Husky", 0): (3, 1), ("Husky", 150): (3, 1),
