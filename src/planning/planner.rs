@@ -371,7 +371,21 @@ pub fn replan_clear_of(
     from: &Continuation,
     among: &Surroundings,
 ) -> Result<Plan, Error> {
-    replan_near(request, &previous.spec, from, among)
+    replan_turned(request, previous, from, among, 0)
+}
+
+/// As `replan_clear_of`, the fallback after the neighbourhood the frame `turns` frames on
+/// from the previous candidate's, of the FRAMES cyclically (its candidates near the
+/// heading): a caller whose replans keep failing tries another frame each time, at the
+/// cost of one, and the FRAMES of the full search in as many attempts.
+pub fn replan_turned(
+    request: &Request,
+    previous: &Assessed,
+    from: &Continuation,
+    among: &Surroundings,
+    turns: usize,
+) -> Result<Plan, Error> {
+    replan_near(request, &previous.spec, from, among, turns % FRAMES)
 }
 
 /// Plans the straight leg from the request's start to its goal, which lie on the line of
@@ -390,17 +404,29 @@ pub fn plan_line(request: &Request, among: &Surroundings) -> Result<Plan, Error>
         (0..FRAMES).map(|k| k as f64 * FRAME_STEP).fold(0.0, |a, b| if off_axes(b) > off_axes(a) { b } else { a });
     let phi = Some((request.start.theta - frame).rem_euclid(PI));
     let spec = Spec { family: Family::Cy, phi, pass: Direction::Forward, frame };
-    replan_near(request, &spec, &Continuation { speed: 0.0, acceleration: 0.0 }, among)
+    replan_near(request, &spec, &Continuation { speed: 0.0, acceleration: 0.0 }, among, 0)
 }
 
 /// A warm-started replan from the candidate `spec` (`replan`).
-fn replan_near(request: &Request, spec: &Spec, from: &Continuation, among: &Surroundings) -> Result<Plan, Error> {
+/// `turns`: the fallback frame, that many FRAME_STEPs on from the spec's (below FRAMES).
+fn replan_near(
+    request: &Request,
+    spec: &Spec,
+    from: &Continuation,
+    among: &Surroundings,
+    turns: usize,
+) -> Result<Plan, Error> {
     let task = Task::new(request, Some(*from), *among);
     let mut candidates = task.neighbourhood(spec);
     let mut closest = f64::INFINITY;
     if select(&candidates).is_none() {
-        let along = (request.start.theta - spec.frame).rem_euclid(PI);
-        task.frame(spec.frame, Some(spec.phi.unwrap_or(along)), &mut candidates, &mut closest);
+        let frame = match turns {
+            0 => spec.frame,
+            _ => (((spec.frame / FRAME_STEP).round() as usize + turns) % FRAMES) as f64 * FRAME_STEP,
+        };
+        let along = (request.start.theta - frame).rem_euclid(PI);
+        let near = spec.phi.filter(|_| turns == 0).unwrap_or(along);
+        task.frame(frame, Some(near), &mut candidates, &mut closest);
     }
     if candidates.is_empty() {
         return Err(Error::StartOnGoal { distance: closest });

@@ -14,7 +14,7 @@ use crate::planning::course::Course;
 use crate::planning::error::Error;
 use crate::planning::obstacles::{over, Surroundings};
 use crate::planning::options::{DirectionMode, Follower, Options, PlannerKind, Request, Target};
-use crate::planning::planner::{plan_along_clear_of, plan_continuing_clear_of, plan_line, replan_clear_of, Plan};
+use crate::planning::planner::{plan_along_clear_of, plan_continuing_clear_of, plan_line, replan_turned, Plan};
 use crate::planning::reference::{Continuation, Reference, Shape};
 use crate::planning::route::plan_course;
 use crate::robot::command::Command;
@@ -390,13 +390,15 @@ fn leg_at(legs: &[Leg], t: f64) -> usize {
 /// plan is kept, and tried again after ERROR_SPACING). Never the full search, whose
 /// milliseconds a step cannot take, and at most two warm replans a step: the run-in
 /// first (`planner::plan_line`, the line at rest at both ends: the quintic), then the
-/// plan to its start warm-started from the leg's path (`planner::replan_clear_of`).
+/// plan to its start warm-started from the leg's path, its fallback frame `turns` on
+/// (`planner::replan_turned`).
 fn run_in(
     request: &Request,
     leg: &Leg,
     offset: f64,
     motion: &Continuation,
     among: &Surroundings,
+    turns: usize,
 ) -> Option<Result<(Plan, RunIn), Error>> {
     let t = request.t0;
     let arrival = leg.reference.t0 + leg.reference.tau;
@@ -420,7 +422,7 @@ fn run_in(
     to_start.options.direction_mode = forced(pass);
     let (start, goal) = (from.moved_back(tracked), leg.goal.moved_back(tracked));
     let plan = plan_line(&Request { start, goal, t0: begin, tau: share, ..to_start }, among).ok()?;
-    let approach = replan_clear_of(&to_start, &leg.path, motion, among);
+    let approach = replan_turned(&to_start, &leg.path, motion, among, turns);
     Some(approach.map(|approach| (approach, RunIn { from, plan, offset: tracked })))
 }
 
@@ -482,6 +484,9 @@ pub struct Regulator {
     previous: Option<(Command, f64)>,
     /// When the last plan was made or a replan attempted (s).
     planned_at: f64,
+    /// The replans failed since the last that made a plan: the next one's fallback frame
+    /// is that many frames on (`planner::replan_turned`).
+    failed: usize,
     /// Where the terminal law settles, when it applies (PIC or STC, a sensor whose
     /// position is noisy).
     terminal: Option<Terminal>,
@@ -543,6 +548,7 @@ impl Regulator {
             wheels: config.wheels,
             previous: None,
             planned_at: first.map_or(0.0, |p| p.reference.t0),
+            failed: 0,
             terminal: {
                 let sigma = config.estimator.sigma_xy;
                 let reach = TERMINAL_REACH * sigma;
@@ -645,14 +651,15 @@ impl Regulator {
         // the first use of an offset on the last leg ends it with a straight run-in
         let split = cause == Cause::Identified && k + 1 == legs.len() && !leg.run_in && offset != 0.0;
         let mut request = config.request(start, t);
-        let (plan, run_in) = match split.then(|| run_in(&request, leg, offset, &motion, &among)).flatten() {
+        let (plan, run_in) = match split.then(|| run_in(&request, leg, offset, &motion, &among, self.failed)).flatten()
+        {
             Some(Ok((plan, run_in))) => (Ok(plan), Some(run_in)),
             Some(Err(error)) => (Err(error), None),
             None => {
                 request.goal = goal.moved_back(offset);
                 request.tau = arrival - t;
                 request.options.direction_mode = forced(path.spec.pass);
-                (replan_clear_of(&request, path, &motion, &among), None)
+                (replan_turned(&request, path, &motion, &among, self.failed), None)
             }
         };
         Some(Attempt { t, cause, error: e, offset, plan, run_in })
@@ -662,6 +669,7 @@ impl Regulator {
     /// from it either way.
     pub fn adopt(&mut self, attempt: &Attempt) {
         self.planned_at = attempt.t;
+        self.failed = if attempt.plan.is_ok() { 0 } else { self.failed + 1 };
         if let (Ok(plan), Guide::Route(legs)) = (&attempt.plan, &mut self.guide) {
             let k = leg_at(legs, attempt.t);
             let Leg { goal, tau, run_in, .. } = legs[k];
@@ -746,7 +754,7 @@ impl Regulator {
         *leg = Leg::of(&plan, config.goal, arrival - begin, offset);
         // on an identified vehicle the new goal is reached by a run-in too, when it fits
         let motion = leg.reference.continuation(t);
-        let split_off = (running && offset != 0.0).then(|| run_in(&request, leg, offset, &motion, &among)).flatten();
+        let split_off = (running && offset != 0.0).then(|| run_in(&request, leg, offset, &motion, &among, 0)).flatten();
         let plan = match split_off {
             Some(Ok((approach, straight))) => {
                 split(legs, last, &approach, &straight, offset);
@@ -758,7 +766,7 @@ impl Regulator {
             terminal.goal = config.goal;
         }
         self.shift = None;
-        self.planned_at = t;
+        (self.planned_at, self.failed) = (t, 0);
         Ok(Some(plan))
     }
 

@@ -654,8 +654,9 @@ impl<M: Model> Instance<M> {
     // snapshot; decoding checks the header, the length and every value.
     const MAGIC: &'static [u8; 8] = b"FMI2STAT";
     /// Raised whenever the snapshot or a model's state changes shape (2: the posereg models' states of issue 15;
-    /// 3: the actuators of issue 16; 5: the regulator's identification; 7: the tunable parameters not yet told).
-    const LAYOUT: u8 = 7;
+    /// 3: the actuators of issue 16; 5: the regulator's identification; 7: the tunable parameters not yet told;
+    /// 8: the regulator's count of failed replans).
+    const LAYOUT: u8 = 8;
 
     fn header(&self) -> Vec<u8> {
         let mut bytes = Self::MAGIC.to_vec();
