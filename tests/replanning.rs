@@ -4,7 +4,7 @@
 
 use posereg::numerics::geometry::{u, wrap};
 use posereg::planning::error::Error as PlanError;
-use posereg::planning::planner::replan;
+use posereg::planning::planner::{replan, replan_turned};
 use posereg::runtime::regulator::{Cause, FINAL_DISTANCE, FINAL_WINDOW};
 use posereg::runtime::sim::Outcome;
 use posereg::{simulate, Config, Pose, Push, Replanning, Scenario, Vec2};
@@ -188,4 +188,28 @@ fn a_failed_replan_keeps_the_plan_and_a_failed_warm_start_falls_back_to_its_fram
     assert!(admissible_in_frame.contains(&fallback.chosen.cost), "{:?}", fallback.chosen.spec);
     let bound = 4 + 2 + 2 * (2 * posereg::planning::planner::REPLAN_REACH + 2);
     assert!(fallback.candidates.len() <= bound, "{} candidates", fallback.candidates.len());
+}
+
+#[test]
+fn a_replan_that_keeps_failing_falls_back_to_the_next_frame_each_time() {
+    // the neighbourhood of C_y in the paper's frame is singular at goal 90 deg: the plan
+    // comes from the fallback frame, `turns` frames on (FRAME_STEP = 15 deg), cyclically
+    let s = scenario(150.0, every(1.0));
+    let config = Config { goal: Pose::new(0.0, 0.0, 90f64.to_radians()), ..Config::default() };
+    let first = posereg::plan(s.start, &config, 0.0).unwrap();
+    let mut previous = first.chosen;
+    (previous.spec.family, previous.spec.frame) = (posereg::Family::Cy, 0.0);
+    let (request, from) = (config.request(s.start, 0.0), first.reference.continuation(0.0));
+    let none = posereg::planning::obstacles::Surroundings::NONE;
+    let plans: Vec<_> = (0..7).map(|turns| replan_turned(&request, &previous, &from, &none, turns)).collect();
+    let mut frames = Vec::new();
+    for (turns, plan) in plans.iter().enumerate().take(6) {
+        if let Ok(plan) = plan {
+            let turned = turns as f64 * 15f64.to_radians();
+            assert!((plan.chosen.spec.frame - turned).abs() < 1e-12, "turns {turns}: {:?}", plan.chosen.spec);
+            frames.push(turns);
+        }
+    }
+    assert!(frames.len() >= 2, "plans from the fallback frames {frames:?}");
+    assert_eq!(plans[6].as_ref().ok().map(|p| p.chosen), plans[0].as_ref().ok().map(|p| p.chosen), "cyclic");
 }
