@@ -10,8 +10,9 @@ use posereg::control::identification::Turning;
 use posereg::control::sample::Sample;
 use posereg::planning::course::Obstacle;
 use posereg::planning::detour::plan_among;
+use posereg::planning::obstacles::Surroundings;
 use posereg::planning::options::PLAN_SHARE;
-use posereg::planning::planner::replan;
+use posereg::planning::planner::{replan, replan_turned};
 use posereg::planning::profile::Profile;
 use posereg::robot::actuators::Actuators;
 use posereg::robot::limits::Limits;
@@ -130,6 +131,13 @@ fn replanning(c: &mut Criterion) {
     assert!(matches!(attempt, Err(posereg::planning::error::Error::TauTooShort { .. })), "{attempt:?}");
     c.bench_function("replan: nothing fits, its frame's nearby candidates' limits checked, phi_step 2 deg", |b| {
         b.iter(|| replan(black_box(&request), black_box(&first.chosen), &from))
+    });
+    // the same after three failures: the fallback three frames on (`replan_turned`)
+    let none = Surroundings::NONE;
+    let turned = replan_turned(&request, &first.chosen, &from, &none, 3);
+    assert!(matches!(turned, Err(posereg::planning::error::Error::TauTooShort { .. })), "{turned:?}");
+    c.bench_function("replan: nothing fits, a fallback frame 3 on, limits checked, phi_step 2 deg", |b| {
+        b.iter(|| replan_turned(black_box(&request), black_box(&first.chosen), &from, &none, 3))
     });
 }
 
