@@ -359,7 +359,8 @@ pub fn plan_along_clear_of(request: &Request, among: &Surroundings) -> Result<Pl
 /// previous phi, or of the heading's for a quadratic). Never the whole search: a replan
 /// corrects a drift from a plan that was admissible, and the full search with the
 /// limits checked costs ms, more than a step may take; when nothing near the current
-/// plan fits, the caller keeps it.
+/// plan fits, the caller keeps it (and, where its replans keep failing, turns the
+/// fallback frame: `replan_turned`).
 pub fn replan(request: &Request, previous: &Assessed, from: &Continuation) -> Result<Plan, Error> {
     replan_clear_of(request, previous, from, &Surroundings::NONE)
 }
