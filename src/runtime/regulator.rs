@@ -669,7 +669,7 @@ impl Regulator {
     /// from it either way.
     pub fn adopt(&mut self, attempt: &Attempt) {
         self.planned_at = attempt.t;
-        self.failed = if attempt.plan.is_ok() { 0 } else { self.failed + 1 };
+        self.failed = if attempt.plan.is_ok() { 0 } else { self.failed.saturating_add(1) };
         if let (Ok(plan), Guide::Route(legs)) = (&attempt.plan, &mut self.guide) {
             let k = leg_at(legs, attempt.t);
             let Leg { goal, tau, run_in, .. } = legs[k];
