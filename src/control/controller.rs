@@ -167,7 +167,9 @@ impl Controller {
     }
 
     /// Commands from the sample and the current state; `vp` is the controlled point of
-    /// PIC and STC (the baselines steer the axle centre).
+    /// PIC and STC (the baselines steer the axle centre). Inline: the tracker calls it
+    /// at every communication point with the sample it has just built.
+    #[inline]
     pub fn output(&self, vp: &VirtualPoint, s: &Sample) -> Command {
         match self.gains {
             Gains::Pic { kp, .. } => {

@@ -262,8 +262,8 @@ impl Identifier {
         let bisector = u0 + u1;
         let squared = bisector.norm_squared();
         let (chord_turn, lateral) = if squared > 0.5 {
-            let length = squared.sqrt();
-            (2.0 * u0.cross(u1) / length, bisector.cross(d) / length)
+            let inverse = 1.0 / squared.sqrt();
+            (2.0 * u0.cross(u1) * inverse, bisector.cross(d) * inverse)
         } else {
             let (sin_mid, cos_mid) = sin_cos(from.theta + dtheta / 2.0);
             (2.0 * sin(dtheta / 2.0), d.y * cos_mid - d.x * sin_mid)

@@ -172,12 +172,7 @@ impl Curve {
     /// Signed curvature (1/m), positive turning left along the direction of travel.
     pub fn curvature(&self, sigma: f64) -> f64 {
         let d = self.derivative(sigma);
-        self.curvature_along(sigma, d, d.norm())
-    }
-
-    /// The curvature at sigma from dP/dsigma there and its norm, when the caller has them.
-    pub fn curvature_along(&self, sigma: f64, d: Vec2, speed: f64) -> f64 {
-        d.cross(self.second_derivative(sigma)) / speed.powi(3)
+        d.cross(self.second_derivative(sigma)) / d.norm().powi(3)
     }
 
     /// Arc length: composite 5-point Gauss-Legendre quadrature of |P'|.

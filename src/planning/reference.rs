@@ -217,11 +217,11 @@ impl Reference {
         match self.shape {
             Shape::ControlledPoint | Shape::ReferenceRobot => (p, dp),
             Shape::Axle { l } => {
-                let speed = dp.norm();
-                let along = dp * (1.0 / speed);
-                let kappa = self.curve.curvature_along(sigma, dp, speed);
-                let turn = Vec2::new(-along.y, along.x) * (l * kappa * speed); // n of dp's angle
-                (p + along * l, dp + turn)
+                let inverse = 1.0 / dp.norm();
+                let along = dp * inverse;
+                // l kappa |P'| = l (P' x P'') / |P'|^2: one division for both terms
+                let bend = l * dp.cross(self.curve.second_derivative(sigma)) * (inverse * inverse);
+                (p + along * l, dp + Vec2::new(-along.y, along.x) * bend) // n of dp's angle
             }
         }
     }

@@ -812,20 +812,9 @@ impl Regulator {
         let sample = Sample { theta: pose.theta, e, z_d_dot, heading, turn_rate, axes };
         let direction = point.direction;
         let terminal = self.settling(t, given, pose, &sample, direction, disturbance);
-        let mut tracking = Tracking {
-            pose: *given,
-            z,
-            z_d,
-            sample,
-            clipped,
-            terminal,
-            direction,
-            sent: Command::default(),
-            limit_active: false,
-        };
-        let Limited { command, active } = self.limited(&tracking);
-        (tracking.sent, tracking.limit_active) = (command, active);
-        tracking
+        let Limited { command, active } = self.limited(terminal.as_ref(), direction, &sample);
+        // built in the caller's place, not copied there: the macro step's hot path
+        Tracking { pose: *given, z, z_d, sample, clipped, terminal, direction, sent: command, limit_active: active }
     }
 
     /// The terminal law's errors at `t` from `pose`, when it is due (`Settling`).
@@ -918,10 +907,12 @@ impl Regulator {
         tracking.sent
     }
 
-    fn limited(&self, tracking: &Tracking) -> Limited {
-        let mut w = match tracking.terminal {
-            None => self.output(tracking.direction, &tracking.sample),
-            Some(Settling { along, heading, hold, .. }) => {
+    /// The command for a state's terminal law, direction and sample (`Tracking`), within
+    /// the limits.
+    fn limited(&self, terminal: Option<&Settling>, direction: Direction, sample: &Sample) -> Limited {
+        let mut w = match terminal {
+            None => self.output(direction, sample),
+            Some(&Settling { along, heading, hold, .. }) => {
                 Command { v: hold.v - TERMINAL_RATE * along, omega: hold.omega - TERMINAL_RATE * heading }
             }
         };

@@ -77,9 +77,8 @@ impl Outputs {
     /// The outputs at `time` from `estimate` with its `disturbance`, written in place (the
     /// macro step's hot path: no copy of the whole).
     fn track(&mut self, regulator: &Regulator, chosen: Chosen, time: f64, estimate: Pose, disturbance: (f64, f64)) {
-        let tracking = regulator.track_estimated(time, &estimate, Some(disturbance));
-        self.command = regulator.command(&tracking);
-        self.tracking = Some(tracking);
+        let tracking = self.tracking.insert(regulator.track_estimated(time, &estimate, Some(disturbance)));
+        self.command = regulator.command(tracking);
         (self.chosen, self.estimate, self.disturbance) = (chosen, estimate, disturbance);
         self.identified = regulator.identified();
     }
