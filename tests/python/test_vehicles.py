@@ -20,9 +20,9 @@ VEHICLES = paths.FMU_DIR / "vehicles"
 NAMES = ("Husky", "Pioneer3DX")
 # (vehicle, goal deg): measured (axle mm, heading deg) -> bounds (mm, |deg|), with the
 # defaults (identification on):
-#   Husky 0: 0.078 mm, -0.015 deg; Husky 150: 0.080 mm, -0.006 deg (identify=0: 3960 mm,
-#   -27.0 deg and 11.8 mm, +6.79 deg);
-#   Pioneer3DX 0: 0.007 mm, 0.001 deg; Pioneer3DX 150: 0.06 mm, -0.03 deg (the same with identify=0).
+#   Husky 0: 0.097 mm, -0.019 deg; Husky 150: 0.26 mm, -0.056 deg (identify=0: 3947 mm,
+#   -27.2 deg and 11.8 mm, +6.79 deg);
+#   Pioneer3DX 0: 0.007 mm, 0.001 deg; Pioneer3DX 150: 0.05 mm, -0.03 deg (the same with identify=0).
 BOUNDS = {("Husky", 0): (3, 1), ("Husky", 150): (3, 1),
           ("Pioneer3DX", 0): (1, 0.1), ("Pioneer3DX", 150): (1, 0.1)}
 
