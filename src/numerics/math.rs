@@ -104,6 +104,22 @@ mod tests {
         }
     }
 
+    /// The root of the squares where they are normal; libm's scaled hypot where they would
+    /// underflow to a subnormal or 0, or overflow.
+    #[test]
+    fn hypot_is_the_root_of_the_squares_and_keeps_the_extremes() {
+        assert_eq!(super::hypot(3.0, -4.0), 5.0);
+        assert_eq!(super::hypot(0.1, 0.2), (0.1f64 * 0.1 + 0.2 * 0.2).sqrt());
+        for (x, y) in [(3e-200, 4e-200), (3e200, -4e200), (1e-160, 0.0), (f64::MAX, 0.0)] {
+            let expected = libm::hypot(x, y);
+            assert!(expected.is_finite() && expected > 0.0);
+            assert_eq!(super::hypot(x, y), expected, "hypot({x:e}, {y:e})");
+        }
+        assert_eq!(super::hypot(0.0, 0.0), 0.0);
+        assert!(super::hypot(f64::NAN, 1.0).is_nan());
+        assert_eq!(super::hypot(f64::INFINITY, f64::NAN), f64::INFINITY);
+    }
+
     #[test]
     fn the_core_calls_no_platform_libm() {
         let mut found = Vec::new();
