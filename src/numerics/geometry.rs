@@ -127,10 +127,15 @@ impl Pose {
     pub fn moved_back(&self, c: f64) -> Pose {
         match c {
             0.0 => *self,
-            c => {
-                let u = frame(self.theta).0;
-                Pose::new(self.x - c * u.x, self.y - c * u.y, self.theta)
-            }
+            c => self.moved_back_along(c, frame(self.theta).0),
+        }
+    }
+
+    /// `moved_back` where the caller has u(theta) already (a sine and a cosine fewer).
+    pub fn moved_back_along(&self, c: f64, u: Vec2) -> Pose {
+        match c {
+            0.0 => *self,
+            c => Pose::new(self.x - c * u.x, self.y - c * u.y, self.theta),
         }
     }
 }

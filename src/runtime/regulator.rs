@@ -788,8 +788,9 @@ impl Regulator {
             Guide::Route(legs) => Ok(&legs[leg_at(legs, t)]),
             Guide::Goal(goal) => Err(goal),
         };
-        let pose = &given.moved_back(leg.map_or(0.0, |leg| leg.offset));
-        let axes = frame(pose.theta);
+        // moving back keeps the heading: its axes serve both
+        let axes = frame(given.theta);
+        let pose = &given.moved_back_along(leg.map_or(0.0, |leg| leg.offset), axes.0);
         let mut point = self.point;
         let (z, z_d, z_d_dot, (heading, turn_rate)) = match leg {
             Ok(Leg { reference, path, .. }) => {
