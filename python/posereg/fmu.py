@@ -1,14 +1,36 @@
 """One FMU instance with name-based access, for parameters, tests and single values; the
 master's inner loop uses `refs` and fmpy's ctypes functions instead."""
 
+import itertools
+import weakref
 from ctypes import byref
 
 from fmpy import calloc, extract, free, read_model_description
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2ValueReference)
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2ValueReference, printLogMessage)
 from fmpy.logging import addLoggerProxy
 
 _extracted = {}
+
+# fmpy's native proxy, which formats the FMU's "%s" messages, holds one logger for the whole
+# process: the last one it was given, for every instance (fmpy's printing ones too). A logger
+# per instance would send each one's messages to the newest instance and, once that one is
+# collected, call a freed callback. So there is one logger, made once and never freed; it
+# finds the instance by the environment pointer the instance was created with and prints, as
+# fmpy does, for instances that keep nothing.
+_keeping = weakref.WeakValueDictionary()
+_environments = itertools.count(1)
+
+
+def _log(environment, instance_name, status, category, message):
+    keeper = _keeping.get(environment)
+    if keeper is None:
+        printLogMessage(environment, instance_name, status, category, message)
+    elif status > 1:  # above fmi2Warning
+        keeper.messages.append(message.decode(errors="replace"))
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_log)
 
 
 def unpacked(path):
@@ -34,15 +56,14 @@ class Slave:
         self.fmu.instantiate(callbacks=callbacks, loggingOn=logging_on)
 
     def _keeping_callbacks(self):
-        def logger(env, instance, status, category, message):
-            if status > 1:  # above fmi2Warning
-                self.messages.append(message.decode(errors="replace"))
-
+        environment = next(_environments)
+        _keeping[environment] = self
         callbacks = fmi2CallbackFunctions()
-        callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+        callbacks.logger = _LOGGER
         callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        addLoggerProxy(byref(callbacks))  # formats the FMU's "%s" messages
+        callbacks.componentEnvironment = environment
+        addLoggerProxy(byref(callbacks))
         return callbacks
 
     def refs(self, *names):

@@ -167,9 +167,7 @@ def test_a_goal_changed_at_10_s_among_obstacles_is_reached_at_tau(name):
 
 
 def failing(run, capsys, inputs_in_initialization=True):
-    """What fmpy's default logger printed of a run that must fail (as test_fmi_rules: an
-    instance that keeps its messages installs fmpy's one global logger proxy, which later
-    instances with default callbacks can crash on)."""
+    """What fmpy's default logger printed of a run that must fail (as test_fmi_rules)."""
     regulator, plant = instances("failing")
     capsys.readouterr()
     with pytest.raises(FMICallException):

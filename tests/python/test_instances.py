@@ -1,10 +1,16 @@
 """Several instances in one process stay independent: interleaved in lockstep, and on
-separate threads, each ends exactly where it ends alone."""
+separate threads, each ends exactly where it ends alone; each keeps its own messages."""
 
+import gc
 import math
 import threading
 
+import pytest
+from fmpy.fmi1 import FMICallException
+
+from posereg.fmu import Slave
 from posereg.master import PAPER_START, Loop, Run, closed_loop, instances
+from posereg.paths import REGULATOR
 
 DEG = math.pi / 180
 RUNS = [
@@ -40,3 +46,31 @@ def test_instances_on_threads_are_independent():
     for t in threads:
         t.join()
     assert results == alone
+
+
+def refused(slave, tau):
+    """Sets a bad tau on `slave` and returns that the call failed."""
+    with pytest.raises(FMICallException):
+        slave.set(tau=tau)
+    return True
+
+
+def test_each_instance_keeps_its_own_messages_and_outlives_the_others(capsys):
+    """fmpy's logger proxy holds one logger for the process: each kept instance gets the
+    messages of its own calls, an instance that keeps nothing still prints them, and one
+    created after a kept instance that is gone does not call that one's logger."""
+    first, second = (Slave(REGULATOR, name, keep_messages=True) for name in ("first", "second"))
+    assert refused(first, -1.0) and refused(second, -2.0)
+    assert len(first.messages) == 1 and "tau = -1" in first.messages[0], first.messages
+    assert len(second.messages) == 1 and "tau = -2" in second.messages[0], second.messages
+    second.fmu.freeInstance()
+    del second
+    gc.collect()
+    printing = Slave(REGULATOR, "printing")
+    capsys.readouterr()
+    assert refused(printing, -3.0) and refused(first, -4.0)
+    assert "tau = -3" in capsys.readouterr().out
+    # an instance that refused a call is in the error state, and says so
+    assert len(first.messages) == 2 and "in state Error" in first.messages[1], first.messages
+    for slave in (first, printing):
+        slave.fmu.freeInstance()

@@ -85,7 +85,7 @@ def test_the_fmu_draws_the_cores_bits():
 @pytest.mark.parametrize("name,value,rule", [("dropout", 1.0, "[0, 1)"), ("sigma_xy", -1e-3, "[0, 1000] m"),
                                              ("latency", 1.5, "[0, 1] s"), ("seed", -1, "[0, 2147483647]")])
 def test_bad_parameters_are_refused_by_name(name, value, rule, capsys):
-    # fmpy's printing logger (a kept one would leave fmpy's global logger proxy dangling)
+    # fmpy's printing logger
     sensor = Slave(SENSOR, "sensor")
     with pytest.raises(FMICallException):
         sensor.set(**{name: value})
