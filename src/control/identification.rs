@@ -16,9 +16,9 @@
 //! compass it stayed near 0).
 //!
 //! Both fits are least squares with exponential forgetting (memory MEMORY), i.e. RLS
-//! solved from its running sums, over blocks of BLOCK s (the steps' sums): a block
-//! averages the pose noise and the actuators' lag out, which per step would pass for a
-//! gain below 1 and a random offset.
+//! solved from its running sums, over blocks of BLOCK s (the steps' sums; longer for a
+//! noisy compass, SAMPLED_BLOCK_PER_NOISE): a block averages the pose noise and the
+//! actuators' lag out, which per step would pass for a gain below 1 and a random offset.
 //! - c: over a step the heading goes theta_0 -> theta_1; a unicycle about the no-slip
 //!   point P moves P along the chord at the mid-step heading theta_m, and the reported
 //!   point p = P + c u(theta) then moves sideways (across u(theta_m)) by exactly
@@ -31,10 +31,10 @@
 //! An estimate is used only once it is significant (`Identifier::offset`,
 //! `Identifier::gain`): enough excitation (the heading swept MIN_SWEEP in all, the
 //! blocks' omega spread by MIN_SPREAD over the memory), a fit that explains the data
-//! (R^2 >= MIN_FIT), a departure beyond the threshold (|c| > MIN_OFFSET,
-//! |g - 1| > MIN_GAIN_CHANGE), beyond SIGNIFICANCE standard errors of the fit and, for a
-//! noisy sensor's samples, over MIN_SAMPLED_BLOCKS blocks at least. An
-//! ideal unicycle stays below the thresholds by orders of magnitude, so the regulator
+//! (R^2 >= MIN_FIT; the offset's only with exact poses), a departure beyond the
+//! threshold (|c| > MIN_OFFSET, |g - 1| > MIN_GAIN_CHANGE), beyond SIGNIFICANCE standard
+//! errors of the fit and, for a noisy sensor's samples, over MIN_SAMPLED_BLOCKS blocks at
+//! least. An ideal unicycle stays below the thresholds by orders of magnitude, so the regulator
 //! runs exactly as without identification: the same floating-point operations, bit for
 //! bit.
 
@@ -48,8 +48,20 @@ use serde::{Deserialize, Serialize};
 pub const MEMORY: f64 = 20.0;
 /// The duration of a block of steps (s), one data point of each fit.
 pub const BLOCK: f64 = 0.25;
-/// The least coefficient of determination of a fit used.
+/// The least coefficient of determination of a fit used (the offset's only with exact
+/// poses, see SAMPLED_BLOCK_PER_NOISE).
 pub const MIN_FIT: f64 = 0.5;
+/// The duration of a block of a noisy sensor's samples per rad of the heading's noise
+/// (s/rad; at least BLOCK): 0.5 s for a 1 deg compass, BLOCK for motion capture's
+/// 0.1 deg. A block's heading change and lateral displacement carry the noise of its two
+/// end samples (the samples between cancel), the signal grows with its duration. The
+/// offset's fit of such samples is then used on its significance alone, without
+/// MIN_FIT: its R^2 measures the sensor's noise too (the Husky with a GPS + compass:
+/// 0.2 to 0.4 with c 3 to 5 standard errors from 0, so it was never used). The Husky's
+/// runs within target with a GPS + compass, of 40 drawn pairs: 14 with 0.25 s blocks
+/// and MIN_FIT, 26 with 0.5 s (24 with R^2 >= 0.35), 29 with 0.75 s but a run 0.69 m
+/// off on the vehicle table, 23 with 1 s (docs/real_vehicles.md 5).
+pub const SAMPLED_BLOCK_PER_NOISE: f64 = 0.5 * 180.0 / std::f64::consts::PI;
 /// The heading swept in all (rad) before the offset is used.
 pub const MIN_SWEEP: f64 = 0.2;
 /// The least offset used (m).
@@ -208,7 +220,7 @@ struct Block {
 }
 
 /// The two fits, the block and the step in progress.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Identifier {
     start: Option<Start>,
     block: Block,
@@ -219,6 +231,8 @@ pub struct Identifier {
     /// The blocks either fit needs before it is used: MIN_SAMPLED_BLOCKS for a noisy
     /// sensor's samples, 0 for exact poses.
     min_blocks: f64,
+    /// The duration of a block (s): BLOCK, longer for a noisy compass.
+    block_length: f64,
     /// What `offset` and `gain` give, kept from when they last could change (a block
     /// completed, or the heading swept passed MIN_SWEEP): read at every step, they are
     /// not recomputed there.
@@ -227,10 +241,29 @@ pub struct Identifier {
     estimates: (f64, f64),
 }
 
+impl Default for Identifier {
+    /// The identifier of exact poses (`observe`).
+    fn default() -> Self {
+        Identifier {
+            start: None,
+            block: Block::default(),
+            lateral: Sums::default(),
+            turn: Sums::default(),
+            swept: 0.0,
+            min_blocks: 0.0,
+            block_length: BLOCK,
+            used: Turning::UNICYCLE,
+            estimates: (0.0, 0.0),
+        }
+    }
+}
+
 impl Identifier {
-    /// The identifier of a noisy sensor's samples (`fit`), not of exact poses (`observe`).
-    pub fn sampled() -> Identifier {
-        Identifier { min_blocks: MIN_SAMPLED_BLOCKS, ..Identifier::default() }
+    /// The identifier of a noisy sensor's samples (`fit`), not of exact poses (`observe`),
+    /// the sensor's heading noise `sigma_theta` (rad).
+    pub fn sampled(sigma_theta: f64) -> Identifier {
+        let block_length = BLOCK.max(SAMPLED_BLOCK_PER_NOISE * sigma_theta);
+        Identifier { min_blocks: MIN_SAMPLED_BLOCKS, block_length, ..Identifier::default() }
     }
 
     /// Records that `omega` (rad/s) is held for `h` s from `pose`, whose heading's unit
@@ -246,7 +279,7 @@ impl Identifier {
     }
 
     /// Adds the motion `m` to the block in progress, and the block to the fits once it
-    /// lasts BLOCK.
+    /// lasts its length.
     pub fn fit(&mut self, m: &Displacement) {
         self.fit_along(m, frame(m.from.theta).0, frame(m.to.theta).0);
     }
@@ -280,7 +313,7 @@ impl Identifier {
         self.swept += dtheta.abs();
         let mut changed = unswept && self.swept >= MIN_SWEEP;
         // the relative margin makes sums like 0.2499999 s count as a block
-        if self.block.duration >= BLOCK * (1.0 - 1e-9) {
+        if self.block.duration >= self.block_length * (1.0 - 1e-9) {
             let (b, forget) = (self.block, exp(-self.block.duration / MEMORY));
             self.lateral.add(forget, b.chord_turn, b.lateral);
             self.turn.add(forget, b.commanded / b.duration, b.turned / b.duration);
@@ -303,7 +336,8 @@ impl Identifier {
     /// significant; else 0.
     pub fn offset(&self) -> f64 {
         let c = self.lateral.slope_through_0();
-        let fitted = self.lateral.fit_through_0() >= MIN_FIT;
+        // a noisy sensor's samples: significance alone (see SAMPLED_BLOCK_PER_NOISE)
+        let fitted = self.min_blocks > 0.0 || self.lateral.fit_through_0() >= MIN_FIT;
         match self.swept >= MIN_SWEEP
             && self.lateral.n >= self.min_blocks
             && c.abs() > MIN_OFFSET
@@ -408,7 +442,7 @@ mod tests {
         // the kept `used` against the fits recomputed, through the swept threshold and
         // every block, on a skid steer and a unicycle, exact and sampled
         for (c, g, sampled) in [(0.175, 0.5, false), (0.0, 1.0, false), (0.175, 0.5, true)] {
-            let mut id = if sampled { Identifier::sampled() } else { Identifier::default() };
+            let mut id = if sampled { Identifier::sampled(0.0) } else { Identifier::default() };
             let (mut x, mut y, mut theta, h) = (0.5, -0.2, 0.3, 0.01);
             let mut used = 0;
             for k in 0..2000 {
@@ -447,9 +481,65 @@ mod tests {
             }
             f64::INFINITY
         };
-        let (exact, sampled) = (blocks(Identifier::default()), blocks(Identifier::sampled()));
+        let (exact, sampled) = (blocks(Identifier::default()), blocks(Identifier::sampled(0.0)));
         assert!(exact < MIN_SAMPLED_BLOCKS && sampled >= MIN_SAMPLED_BLOCKS, "{exact} {sampled} blocks");
         assert!(sampled < 2.0 * MIN_SAMPLED_BLOCKS, "{sampled} blocks");
+    }
+
+    #[test]
+    fn a_noisy_compass_finds_the_offset_on_its_significance() {
+        // the Husky-like skid steer (c = 0.175 m, g = 0.5) sampled at 10 Hz by a 1 cm,
+        // 1 deg sensor: 0.5 s blocks, and the offset used where its R^2 is below MIN_FIT
+        let sigma_theta = 1f64.to_radians();
+        let mut id = Identifier::sampled(sigma_theta);
+        assert!(
+            (id.block_length - 0.5).abs() < 1e-12 && Identifier::sampled(0.1f64.to_radians()).block_length == BLOCK
+        );
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut normal = move || {
+            let mut uniform = || {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                (seed >> 11) as f64 / (1u64 << 53) as f64
+            };
+            let (a, b) = (uniform().max(1e-300), uniform());
+            (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+        };
+        let (mut x, mut y, mut theta, h) = (0.5, -0.2, 0.3, 0.01);
+        let (mut last, mut commanded, mut first_used, mut low_fit_used) = (None, 0.0, None, false);
+        for k in 0..3000 {
+            let omega = 0.5 * (k as f64 * h * 0.7).sin() + 0.1;
+            if k % 10 == 0 {
+                let u = frame(theta).0;
+                let noisy = |p: f64, sigma: f64, n: f64| p + sigma * n;
+                let z = Pose::new(
+                    noisy(x + 0.175 * u.x, 0.01, normal()),
+                    noisy(y + 0.175 * u.y, 0.01, normal()),
+                    noisy(theta, sigma_theta, normal()),
+                );
+                if let Some(from) = last {
+                    id.fit(&Displacement { from, to: z, commanded, duration: 0.1 });
+                }
+                (last, commanded) = (Some(z), 0.0);
+                if id.offset() != 0.0 {
+                    first_used.get_or_insert(k);
+                    low_fit_used |= id.lateral.fit_through_0() < MIN_FIT;
+                }
+            }
+            commanded += omega * h;
+            let (w, v) = (0.5 * omega, 0.3);
+            let chord = 2.0 * v / w * (w * h / 2.0).sin();
+            (x, y, theta) =
+                (x + chord * (theta + w * h / 2.0).cos(), y + chord * (theta + w * h / 2.0).sin(), theta + w * h);
+        }
+        let (c, g) = (id.offset(), id.gain());
+        assert!((c - 0.175).abs() < 0.03 && g.is_some_and(|g| (g - 0.5).abs() < 0.1), "c = {c}, g = {g:?}");
+        assert!(
+            first_used.is_some_and(|k| k < 1500) && low_fit_used,
+            "first used at step {first_used:?}, R^2 {}",
+            id.lateral.fit_through_0()
+        );
     }
 
     #[test]

@@ -559,7 +559,13 @@ impl Regulator {
             identifier: (config.identify == Identification::On
                 && config.planner.kind == PlannerKind::HeadingExact
                 && config.controller.steers_virtual_point())
-            .then(|| if config.estimator.is_exact() { Identifier::default() } else { Identifier::sampled() }),
+            .then(|| {
+                if config.estimator.is_exact() {
+                    Identifier::default()
+                } else {
+                    Identifier::sampled(config.estimator.sigma_theta)
+                }
+            }),
             sampled: !config.estimator.is_exact(),
             shift: None,
             start_time: t0,
