@@ -512,11 +512,10 @@ mod tests {
             let omega = 0.5 * (k as f64 * h * 0.7).sin() + 0.1;
             if k % 10 == 0 {
                 let u = frame(theta).0;
-                let noisy = |p: f64, sigma: f64, n: f64| p + sigma * n;
                 let z = Pose::new(
-                    noisy(x + 0.175 * u.x, 0.01, normal()),
-                    noisy(y + 0.175 * u.y, 0.01, normal()),
-                    noisy(theta, sigma_theta, normal()),
+                    x + 0.175 * u.x + 0.01 * normal(),
+                    y + 0.175 * u.y + 0.01 * normal(),
+                    theta + sigma_theta * normal(),
                 );
                 if let Some(from) = last {
                     id.fit(&Displacement { from, to: z, commanded, duration: 0.1 });
