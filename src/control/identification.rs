@@ -228,9 +228,8 @@ pub struct Identifier {
     turn: Sums,
     /// The heading swept in all (rad).
     swept: f64,
-    /// The blocks either fit needs before it is used: MIN_SAMPLED_BLOCKS for a noisy
-    /// sensor's samples, 0 for exact poses.
-    min_blocks: f64,
+    /// Fitting a noisy sensor's samples (`sampled`), not exact poses.
+    sampled: bool,
     /// The duration of a block (s): BLOCK, longer for a noisy compass.
     block_length: f64,
     /// What `offset` and `gain` give, kept from when they last could change (a block
@@ -250,7 +249,7 @@ impl Default for Identifier {
             lateral: Sums::default(),
             turn: Sums::default(),
             swept: 0.0,
-            min_blocks: 0.0,
+            sampled: false,
             block_length: BLOCK,
             used: Turning::UNICYCLE,
             estimates: (0.0, 0.0),
@@ -263,7 +262,7 @@ impl Identifier {
     /// the sensor's heading noise `sigma_theta` (rad).
     pub fn sampled(sigma_theta: f64) -> Identifier {
         let block_length = BLOCK.max(SAMPLED_BLOCK_PER_NOISE * sigma_theta);
-        Identifier { min_blocks: MIN_SAMPLED_BLOCKS, block_length, ..Identifier::default() }
+        Identifier { sampled: true, block_length, ..Identifier::default() }
     }
 
     /// Records that `omega` (rad/s) is held for `h` s from `pose`, whose heading's unit
@@ -332,14 +331,24 @@ impl Identifier {
         self.start = None;
     }
 
+    /// The blocks either fit needs before it is used: MIN_SAMPLED_BLOCKS for a noisy
+    /// sensor's samples, 0 for exact poses.
+    fn min_blocks(&self) -> f64 {
+        if self.sampled {
+            MIN_SAMPLED_BLOCKS
+        } else {
+            0.0
+        }
+    }
+
     /// The offset c (m) of the reported point ahead of the no-slip point, once
     /// significant; else 0.
     pub fn offset(&self) -> f64 {
         let c = self.lateral.slope_through_0();
         // a noisy sensor's samples: significance alone (see SAMPLED_BLOCK_PER_NOISE)
-        let fitted = self.min_blocks > 0.0 || self.lateral.fit_through_0() >= MIN_FIT;
+        let fitted = self.sampled || self.lateral.fit_through_0() >= MIN_FIT;
         match self.swept >= MIN_SWEEP
-            && self.lateral.n >= self.min_blocks
+            && self.lateral.n >= self.min_blocks()
             && c.abs() > MIN_OFFSET
             && fitted
             && c.abs() > SIGNIFICANCE * self.lateral.slope_error_through_0()
@@ -352,7 +361,7 @@ impl Identifier {
     /// The omega gain g within GAIN_RANGE, once significant; else `None` (taken as 1).
     pub fn gain(&self) -> Option<f64> {
         let n = self.turn.n;
-        let excited = n > 0.0 && n >= self.min_blocks && self.turn.spread() > (MIN_SPREAD * n).powi(2);
+        let excited = n > 0.0 && n >= self.min_blocks() && self.turn.spread() > (MIN_SPREAD * n).powi(2);
         let g = self.turn.slope();
         let departs = (g - 1.0).abs() > MIN_GAIN_CHANGE;
         (excited && departs && self.turn.fit() >= MIN_FIT && (g - 1.0).abs() > SIGNIFICANCE * self.turn.slope_error())
