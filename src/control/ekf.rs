@@ -1,16 +1,17 @@
 //! An extended Kalman filter on the perturbed unicycle of METHOD.md 2 with its matched
-//! disturbances as states: s = (x, y, theta, d1, d2),
+//! disturbances and the error e of its omega gain as states: s = (x, y, theta, d1, d2, e),
 //!
 //! ```text
-//! x' = (v + d1) cos theta,  y' = (v + d1) sin theta,  theta' = omega + d2,  d' = 0,
+//! x' = (v + d1) cos theta,  y' = (v + d1) sin theta,  theta' = (1 + e) omega + d2,  d' = e' = 0,
 //! ```
 //!
 //! propagated exactly over a step with the command held (the plant's arc), the
 //! covariance through the arc's Jacobian, and updated by a pose measurement. On a
 //! vehicle identified as no unicycle (`Turning`, control::identification) the arc is
 //! that of the point it turns about, `offset` behind the reported one, at turn rate
-//! gain omega + d2: a unicycle model would lag its sideways slip and leave d2 to absorb
-//! (gain - 1) omega, which changes with every command.
+//! (gain + e) omega + d2: a unicycle model would lag its sideways slip and leave d2 to absorb
+//! (gain - 1) omega, which changes with every command (GAIN_PRIOR: e takes what the
+//! gain used leaves).
 
 use crate::control::identification::Turning;
 use crate::numerics::geometry::{frame, wrap, Pose, Vec2};
@@ -20,8 +21,8 @@ use crate::robot::command::Command;
 use crate::robot::plant::arc;
 use serde::{Deserialize, Serialize};
 
-/// The state's size: the pose and the two disturbances.
-const N: usize = 5;
+/// The state's size: the pose, the two disturbances and the omega gain's error.
+const N: usize = 6;
 
 /// Process noise, as white-noise densities (variance per second) whose integral over a
 /// step is added to the covariance, each a small floor at rest plus a part that grows
@@ -58,7 +59,27 @@ const D_PER_MOTION: f64 = 2e-6; // (m/s)^2 / m or / rad, and (rad/s)^2 likewise
 /// 30 gave 17 and 3.
 const SKID_NOISE: f64 = 10.0;
 
-/// The process noise densities (x, y, theta, d1, d2) at body velocities (v, omega):
+/// The omega gain's error e, a state: the filter turns at (gain + e) omega + d2, the
+/// gain the identification uses (1 until it uses one) corrected. An additive d2 can stand
+/// for a wrong gain only while omega keeps its sign: the Pioneer3DX turns at about 0.96
+/// omega (within MIN_GAIN_CHANGE of 1, so never identified), the filter's d2 learnt
+/// +0.02 rad/s in a left turn, and in the right turn that followed its heading ran 2 deg
+/// ahead of the compass's average for 3 s (four starts (2.5, -1.5, 90 deg), STC: ended
+/// 0.66 deg off); the Husky's d2 learnt -0.68 rad/s before its gain was used. The
+/// prior's standard deviation (GAIN_PRIOR) and a random walk per radian turned
+/// (GAIN_PER_TURN, 1 / rad: a skid steer's gain changes with the manoeuvre) were
+/// chosen on the vehicle tables with a GPS + compass (runs within target, before ->
+/// after): prior 0.1 and 1e-3 took the Husky's 24 from 15 to 17 (its worst from 0.13 m and
+/// 25 deg to 30 mm and 9.4 deg), its larger table's 40 drawn runs from 26 to 30 (seed
+/// 16) and 28 to 29 (seed 99), the Pioneer3DX's 24 from 22 to 23; 3e-3 gave 17, 30
+/// and 26; 1e-2 gave 18 and 32 with a run 79 mm and 27 deg off; 3e-4 gave 15 and 31 with
+/// one 0.18 m and 77 deg off; prior 0.05 or 0.2 gave 13 or 17, and 28 of 40 each. On the
+/// unicycle, whose gain is exact, the worst runs within their targets move from 0.26 to
+/// 0.34 deg (GPS + compass) and 0.016 to 0.056 deg (motion capture).
+const GAIN_PRIOR: f64 = 0.1;
+const GAIN_PER_TURN: f64 = 1e-3;
+
+/// The process noise densities (x, y, theta, d1, d2, e) at body velocities (v, omega):
 /// those of the plant, the commands plus the disturbances, on the vehicle `turning`.
 fn process_noise(v: f64, omega: f64, turning: Turning) -> [f64; N] {
     let scale = if turning == Turning::UNICYCLE { 1.0 } else { SKID_NOISE };
@@ -66,7 +87,7 @@ fn process_noise(v: f64, omega: f64, turning: Turning) -> [f64; N] {
     let position = POSITION_AT_REST + POSITION_PER_METRE * travel;
     let heading = HEADING_AT_REST + HEADING_PER_MOTION * (travel + turn);
     let d = D_AT_REST + D_PER_MOTION * scale * (travel + turn);
-    [position, position, heading, d, d]
+    [position, position, heading, d, d, GAIN_PER_TURN * turn]
 }
 
 /// The disturbances' prior standard deviation (m/s, rad/s): the paper's are 0.1 and
@@ -97,7 +118,7 @@ const SUSPECT: f64 = 11.34;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct State {
     pub time: f64,
-    /// (x, y, theta, d1, d2): m, m, rad, m/s, rad/s.
+    /// (x, y, theta, d1, d2, gain error): m, m, rad, m/s, rad/s, 1.
     pub mean: [f64; N],
 }
 
@@ -111,15 +132,15 @@ impl State {
     }
 
     /// Over `h` seconds with command `w` held on the vehicle `turning`: the exact arc of
-    /// the point it turns about, at turn rate gain omega + d2 (the pose kept where it
-    /// would overflow).
+    /// the point it turns about, at turn rate (gain + e) omega + d2 (the pose kept where
+    /// it would overflow).
     pub fn propagate(&mut self, w: Command, h: f64, turning: Turning) {
-        let [_, _, _, d1, d2] = self.mean;
-        let Turning { offset, gain } = turning;
-        let pivot = arc(self.pose().moved_back(offset), w.v + d1, gain * w.omega + d2, h, Vec2::ZERO);
+        let [_, _, _, d1, d2, dg] = self.mean;
+        let offset = turning.offset;
+        let pivot = arc(self.pose().moved_back(offset), w.v + d1, (turning.gain + dg) * w.omega + d2, h, Vec2::ZERO);
         let pose = pivot.moved_back(-offset);
         if pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite() {
-            self.mean = [pose.x, pose.y, pose.theta, d1, d2];
+            self.mean = [pose.x, pose.y, pose.theta, d1, d2, dg];
         }
         self.time += h;
     }
@@ -138,17 +159,17 @@ impl Belief {
     /// At `time`, a pose measured with variances `r` and no disturbance known.
     pub fn new(time: f64, pose: Pose, r: [f64; 3]) -> Belief {
         let prior = D_PRIOR * D_PRIOR;
-        let covariance = diagonal([r[0], r[1], r[2], prior, prior]);
-        let state = State { time, mean: [pose.x, pose.y, pose.theta, 0.0, 0.0] };
+        let covariance = diagonal([r[0], r[1], r[2], prior, prior, GAIN_PRIOR * GAIN_PRIOR]);
+        let state = State { time, mean: [pose.x, pose.y, pose.theta, 0.0, 0.0, 0.0] };
         Belief { state, covariance: conditioned(covariance), doubted: false }
     }
 
     /// Over `h` seconds with command `w` held on the vehicle `turning`: the mean's arc,
     /// the covariance through its Jacobian plus the process noise.
     pub fn propagate(&mut self, w: Command, h: f64, turning: Turning) {
-        let [_, _, theta, d1, d2] = self.state.mean;
-        let (v, omega) = (w.v + d1, turning.gain * w.omega + d2);
-        let f = transition(theta, v, omega, h, turning.offset);
+        let [_, _, theta, d1, d2, dg] = self.state.mean;
+        let (v, omega) = (w.v + d1, (turning.gain + dg) * w.omega + d2);
+        let f = transition(theta, v, omega, h, turning.offset, w.omega);
         let noise = diagonal(process_noise(v, omega, turning).map(|q| q * h));
         self.covariance = conditioned(sum(&congruence(&f, &self.covariance), &noise));
         self.state.propagate(w, h, turning);
@@ -212,16 +233,17 @@ impl Belief {
     /// The disturbances keep their means, their variances back to the prior so that
     /// they learn again.
     pub fn reset(&mut self, z: Pose, r: [f64; 3]) {
-        let [.., d1, d2] = self.state.mean;
+        let [.., d1, d2, dg] = self.state.mean;
         *self = Belief::new(self.state.time, z, r);
-        (self.state.mean[3], self.state.mean[4]) = (d1, d2);
+        (self.state.mean[3], self.state.mean[4], self.state.mean[5]) = (d1, d2, dg);
     }
 }
 
 /// The arc's Jacobian with respect to the state at heading theta, for body velocities
-/// (v, omega) = (v + d1, omega + d2) held for h: with a = omega h / 2 and
+/// (v, omega) = (v + d1, (gain + e) commanded + d2) held for h: with a = omega h / 2 and
 /// ds = v h sinc(a), x += ds cos(theta + a), y += ds sin(theta + a), theta += omega h.
-fn jacobian(theta: f64, v: f64, omega: f64, h: f64) -> Matrix<N, N> {
+/// The gain error e moves omega as d2 does, `commanded` times as much.
+fn jacobian(theta: f64, v: f64, omega: f64, h: f64, commanded: f64) -> Matrix<N, N> {
     let a = 0.5 * omega * h;
     let sinc = math::sinc(a);
     // d sinc / da = (cos a - sinc a) / a, by its series -a/3 + a^3/30 near 0
@@ -238,16 +260,19 @@ fn jacobian(theta: f64, v: f64, omega: f64, h: f64) -> Matrix<N, N> {
     f[0][4] = turn * (slope * c - sinc * s);
     f[1][4] = turn * (slope * s + sinc * c);
     f[2][4] = h;
+    for row in &mut f[..3] {
+        row[5] = commanded * row[4];
+    }
     f
 }
 
 /// The step's Jacobian with respect to the state for a reported point `offset` ahead of
 /// the turning point: moved back to it, the arc (`jacobian`), moved ahead again.
-fn transition(theta: f64, v: f64, omega: f64, h: f64, offset: f64) -> Matrix<N, N> {
+fn transition(theta: f64, v: f64, omega: f64, h: f64, offset: f64, commanded: f64) -> Matrix<N, N> {
     match offset {
-        0.0 => jacobian(theta, v, omega, h),
+        0.0 => jacobian(theta, v, omega, h, commanded),
         c => {
-            let arc = product(&jacobian(theta, v, omega, h), &offset_jacobian(-c, theta));
+            let arc = product(&jacobian(theta, v, omega, h, commanded), &offset_jacobian(-c, theta));
             product(&offset_jacobian(c, theta + omega * h), &arc)
         }
     }
@@ -288,13 +313,14 @@ mod tests {
 
     #[test]
     fn the_jacobian_matches_finite_differences() {
-        let mean = [0.3, -0.2, 0.7, 0.1, -0.1];
+        let mean = [0.3, -0.2, 0.7, 0.1, -0.1, 0.05];
         let w = Command { v: 0.4, omega: 0.9 };
         let h = 0.3;
         let skid = Turning { offset: 0.175, gain: 0.3 };
         for (omega, turning) in [(0.9, Turning::UNICYCLE), (1e-7, Turning::UNICYCLE), (0.9, skid)] {
             let w = Command { omega, ..w };
-            let f = transition(mean[2], w.v + mean[3], turning.gain * w.omega + mean[4], h, turning.offset);
+            let omega = (turning.gain + mean[5]) * w.omega + mean[4];
+            let f = transition(mean[2], w.v + mean[3], omega, h, turning.offset, w.omega);
             let step = |mean: [f64; N]| {
                 let mut state = State { time: 0.0, mean };
                 state.propagate(w, h, turning);

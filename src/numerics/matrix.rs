@@ -1,4 +1,4 @@
-//! Small dense matrices as fixed arrays (rows of columns): the pose estimator's 5 x 5
+//! Small dense matrices as fixed arrays (rows of columns): the pose estimator's 6 x 6
 //! covariances and 3 x 3 innovation covariances. Written out, no crate: a few dozen
 //! products a step, with the same bits everywhere.
 
