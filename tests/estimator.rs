@@ -26,6 +26,8 @@ struct Row {
     sample: u64,
     estimate: Pose,
     d: (f64, f64),
+    /// The estimated omega gain error.
+    gain_error: f64,
     command: Command,
 }
 
@@ -87,8 +89,9 @@ impl Setup {
                 }
                 Driver::Open(w) => w(t),
             };
-            let d = estimator.disturbance();
-            rows.push(Row { t, truth: motion.pose, measured, sample: reading.sample, estimate, d, command });
+            let (d, gain_error) = (estimator.disturbance(), estimator.gain_error());
+            let (truth, sample) = (motion.pose, reading.sample);
+            rows.push(Row { t, truth, measured, sample, estimate, d, gain_error, command });
             sampler.commit(&self.sensor, t, motion.pose, reading);
             motion = self.plant.step(motion, t, H, command, Vec2::ZERO);
             estimator.predict(command, H, Turning::UNICYCLE);
@@ -234,13 +237,13 @@ fn the_estimate_beats_the_measurement_beyond_its_model() {
 }
 
 /// The true pose at the instant of the sample shown at step n (t0 + k period, or
-/// point k), carried over the commands since with the estimated disturbances: what an
-/// exact late sample and the replay give.
+/// point k), carried over the commands since with the estimated disturbances and gain
+/// error: what an exact late sample and the replay give.
 fn replayed(rows: &[Row], n: usize, period: f64) -> Pose {
     let k = rows[n].sample as f64;
     let m = if period > 0.0 { rows.iter().rposition(|r| r.t <= k * period + 1e-9).unwrap() } else { k as usize };
-    let (d1, d2) = rows[n].d;
-    rows[m..n].iter().fold(rows[m].truth, |p, r| arc(p, r.command.v + d1, r.command.omega + d2, H, Vec2::ZERO))
+    let ((d1, d2), gain) = (rows[n].d, 1.0 + rows[n].gain_error);
+    rows[m..n].iter().fold(rows[m].truth, |p, r| arc(p, r.command.v + d1, gain * r.command.omega + d2, H, Vec2::ZERO))
 }
 
 #[test]

@@ -131,6 +131,10 @@ impl State {
         (self.mean[3], self.mean[4])
     }
 
+    pub fn gain_error(&self) -> f64 {
+        self.mean[5]
+    }
+
     /// Over `h` seconds with command `w` held on the vehicle `turning`: the exact arc of
     /// the point it turns about, at turn rate (gain + e) omega + d2 (the pose kept where
     /// it would overflow).
@@ -338,6 +342,23 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_wrong_omega_gain_is_told_from_d2_once_omega_changes_sign() {
+        // a vehicle turning at 0.9 omega, commanded left and right turns in 4 s halves,
+        // measured at 10 Hz with 1 mm and 1 mrad of variance (exactly, here)
+        let mut truth = State { time: 0.0, mean: [0.0, 0.0, 0.0, 0.0, 0.0, -0.1] };
+        let r = [1e-6; 3];
+        let mut b = Belief::new(0.0, truth.pose(), r);
+        for k in 0..400 {
+            let w = Command { v: 0.3, omega: if k / 40 % 2 == 0 { 0.5 } else { -0.5 } };
+            truth.propagate(w, 0.1, Turning::UNICYCLE);
+            b.propagate(w, 0.1, Turning::UNICYCLE);
+            assert!(b.update(truth.pose(), r));
+        }
+        let [.., d2, e] = b.state.mean;
+        assert!((e + 0.1).abs() < 0.01 && d2.abs() < 0.005, "e {e}, d2 {d2}");
     }
 
     #[test]

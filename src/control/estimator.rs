@@ -225,6 +225,16 @@ impl Estimator {
         }
     }
 
+    /// The estimated error of the omega gain the vehicle is taken to turn with (`predict`'s
+    /// `turning`; control::ekf::GAIN_PRIOR); 0 for an exact spec.
+    #[inline]
+    pub fn gain_error(&self) -> f64 {
+        match &self.mode {
+            Mode::Exact(_) => 0.0,
+            Mode::Filter(filter) => filter.now().current.gain_error(),
+        }
+    }
+
     /// Carries the estimate over a step of `h` seconds with `command` held on the vehicle
     /// `turning` (as identified: `Regulator::turning`; `Turning::UNICYCLE` the paper's
     /// robot), committing the observation. A non-finite command counts as 0; a step that
