@@ -3,9 +3,10 @@
 //! loop at 10 ms <= 2 ms; planning among 5 obstacles, and a goal change among them, <= 5 ms; and the bounded work of the
 //! worst admitted calls (<= 50 ms): the finest planning grid with the limits check, a huge
 //! plant step under a fast sinusoid; and the pose estimator's step with a late sample to
-//! replay.
+//! replay, and (<= 2 ms, as any step) with every kept step's covariance carried at once.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use posereg::control::estimator::MAX_STEPS;
 use posereg::control::identification::Turning;
 use posereg::control::sample::Sample;
 use posereg::planning::course::Obstacle;
@@ -253,6 +254,34 @@ fn estimator_step(c: &mut Criterion) {
             |e| {
                 e.observe(1.0, black_box(sample));
                 e.predict(black_box(w), h, Turning::UNICYCLE);
+            },
+            criterion::BatchSize::SmallInput,
+        )
+    });
+    // the most steps kept (MAX_STEPS: 1 s late at 0.5 ms steps), then a master's step of
+    // 1 s: the next observation's instant is that step's start, so it carries the
+    // filter's covariance over every kept step at once before its update
+    let spec = EstimatorSpec { latency: 1.0, ..spec };
+    let (h, mut t) = (0.5e-3, 0.0);
+    let mut estimator = Estimator::new(spec, 0.0, PAPER_START);
+    for n in 0..2200 {
+        estimator.observe(t, measured(n, PAPER_START));
+        estimator.predict(w, h, Turning::UNICYCLE);
+        t += h;
+    }
+    estimator.observe(t, measured(2200, PAPER_START));
+    estimator.predict(w, 1.0, Turning::UNICYCLE);
+    let sample = measured(2201, PAPER_START);
+    let mut trial = estimator.clone();
+    trial.observe(t + 1.0, sample);
+    trial.predict(w, 1.0, Turning::UNICYCLE);
+    assert!(estimator.stored() == MAX_STEPS && trial.stored() <= 2, "{} then {}", estimator.stored(), trial.stored());
+    c.bench_function("worst estimator step: 1024 kept steps carried at once, a 1 s step after 0.5 ms ones", |b| {
+        b.iter_batched_ref(
+            || estimator.clone(),
+            |e| {
+                e.observe(t + 1.0, black_box(sample));
+                e.predict(black_box(w), 1.0, Turning::UNICYCLE);
             },
             criterion::BatchSize::SmallInput,
         )
