@@ -118,7 +118,7 @@ const SUSPECT: f64 = 11.34;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct State {
     pub time: f64,
-    /// (x, y, theta, d1, d2, gain error): m, m, rad, m/s, rad/s, 1.
+    /// (x, y, theta, d1, d2, e): m, m, rad, m/s, rad/s, 1 (e the omega gain's error).
     pub mean: [f64; N],
 }
 
@@ -139,12 +139,12 @@ impl State {
     /// the point it turns about, at turn rate (gain + e) omega + d2 (the pose kept where
     /// it would overflow).
     pub fn propagate(&mut self, w: Command, h: f64, turning: Turning) {
-        let [_, _, _, d1, d2, dg] = self.mean;
+        let [_, _, _, d1, d2, e] = self.mean;
         let offset = turning.offset;
-        let pivot = arc(self.pose().moved_back(offset), w.v + d1, (turning.gain + dg) * w.omega + d2, h, Vec2::ZERO);
+        let pivot = arc(self.pose().moved_back(offset), w.v + d1, (turning.gain + e) * w.omega + d2, h, Vec2::ZERO);
         let pose = pivot.moved_back(-offset);
         if pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite() {
-            self.mean = [pose.x, pose.y, pose.theta, d1, d2, dg];
+            self.mean = [pose.x, pose.y, pose.theta, d1, d2, e];
         }
         self.time += h;
     }
@@ -171,8 +171,8 @@ impl Belief {
     /// Over `h` seconds with command `w` held on the vehicle `turning`: the mean's arc,
     /// the covariance through its Jacobian plus the process noise.
     pub fn propagate(&mut self, w: Command, h: f64, turning: Turning) {
-        let [_, _, theta, d1, d2, dg] = self.state.mean;
-        let (v, omega) = (w.v + d1, (turning.gain + dg) * w.omega + d2);
+        let [_, _, theta, d1, d2, e] = self.state.mean;
+        let (v, omega) = (w.v + d1, (turning.gain + e) * w.omega + d2);
         let f = transition(theta, v, omega, h, turning.offset, w.omega);
         let noise = diagonal(process_noise(v, omega, turning).map(|q| q * h));
         self.covariance = conditioned(sum(&congruence(&f, &self.covariance), &noise));
@@ -234,12 +234,12 @@ impl Belief {
 
     /// Takes pose `z` (measured with variances `r`) as it is, after the gate refused a
     /// run of them: the robot moved (or the sensor did) beyond what the filter believed.
-    /// The disturbances keep their means, their variances back to the prior so that
-    /// they learn again.
+    /// The disturbances and the gain error keep their means, their variances back to
+    /// the prior so that they learn again.
     pub fn reset(&mut self, z: Pose, r: [f64; 3]) {
-        let [.., d1, d2, dg] = self.state.mean;
+        let [.., d1, d2, e] = self.state.mean;
         *self = Belief::new(self.state.time, z, r);
-        (self.state.mean[3], self.state.mean[4], self.state.mean[5]) = (d1, d2, dg);
+        (self.state.mean[3], self.state.mean[4], self.state.mean[5]) = (d1, d2, e);
     }
 }
 
