@@ -139,14 +139,22 @@ impl State {
     /// the point it turns about, at turn rate (gain + e) omega + d2 (the pose kept where
     /// it would overflow).
     pub fn propagate(&mut self, w: Command, h: f64, turning: Turning) {
-        let [_, _, _, d1, d2, e] = self.mean;
+        let (v, omega) = self.velocities(w, turning);
         let offset = turning.offset;
-        let pivot = arc(self.pose().moved_back(offset), w.v + d1, (turning.gain + e) * w.omega + d2, h, Vec2::ZERO);
+        let pivot = arc(self.pose().moved_back(offset), v, omega, h, Vec2::ZERO);
         let pose = pivot.moved_back(-offset);
         if pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite() {
+            let [.., d1, d2, e] = self.mean;
             self.mean = [pose.x, pose.y, pose.theta, d1, d2, e];
         }
         self.time += h;
+    }
+
+    /// The body velocities the filter believes under command `w` on the vehicle
+    /// `turning`: (v + d1, (gain + e) omega + d2).
+    fn velocities(&self, w: Command, turning: Turning) -> (f64, f64) {
+        let [.., d1, d2, e] = self.mean;
+        (w.v + d1, (turning.gain + e) * w.omega + d2)
     }
 }
 
@@ -171,9 +179,8 @@ impl Belief {
     /// Over `h` seconds with command `w` held on the vehicle `turning`: the mean's arc,
     /// the covariance through its Jacobian plus the process noise.
     pub fn propagate(&mut self, w: Command, h: f64, turning: Turning) {
-        let [_, _, theta, d1, d2, e] = self.state.mean;
-        let (v, omega) = (w.v + d1, (turning.gain + e) * w.omega + d2);
-        let f = transition(theta, v, omega, h, turning.offset, w.omega);
+        let (v, omega) = self.state.velocities(w, turning);
+        let f = transition(self.state.mean[2], v, omega, h, turning.offset, w.omega);
         let noise = diagonal(process_noise(v, omega, turning).map(|q| q * h));
         self.covariance = conditioned(sum(&congruence(&f, &self.covariance), &noise));
         self.state.propagate(w, h, turning);
@@ -323,8 +330,8 @@ mod tests {
         let skid = Turning { offset: 0.175, gain: 0.3 };
         for (omega, turning) in [(0.9, Turning::UNICYCLE), (1e-7, Turning::UNICYCLE), (0.9, skid)] {
             let w = Command { omega, ..w };
-            let omega = (turning.gain + mean[5]) * w.omega + mean[4];
-            let f = transition(mean[2], w.v + mean[3], omega, h, turning.offset, w.omega);
+            let (v, omega) = State { time: 0.0, mean }.velocities(w, turning);
+            let f = transition(mean[2], v, omega, h, turning.offset, w.omega);
             let step = |mean: [f64; N]| {
                 let mut state = State { time: 0.0, mean };
                 state.propagate(w, h, turning);
