@@ -97,7 +97,19 @@ impl Unicycle {
     /// constant disturbances, RK4 substeps otherwise (see MAX_SUBSTEP). With them, the
     /// delivered velocities are exact (`actuators`) and the pose takes RK4 substeps,
     /// cut where a ramp ends so that every substep's rates are smooth.
-    pub fn step(&self, motion: Motion, t: f64, h: f64, w: Command, push: Vec2) -> Motion {
+    pub fn step(&self, mut motion: Motion, t: f64, h: f64, w: Command, push: Vec2) -> Motion {
+        self.advance(&mut motion, t, h, w, push);
+        motion
+    }
+
+    /// `step` in place: the FMU's macro step writes its motion there, where a returned
+    /// value is built on the stack and copied (the copy's loads wait for the stores).
+    pub fn advance(&self, motion: &mut Motion, t: f64, h: f64, w: Command, push: Vec2) {
+        *motion = self.stepped(motion, t, h, w, push);
+    }
+
+    #[inline(always)]
+    fn stepped(&self, motion: &Motion, t: f64, h: f64, w: Command, push: Vec2) -> Motion {
         let w = self.saturate(w);
         if !self.actuators.has_dynamics() {
             let pose = if self.d1.is_constant() && self.d2.is_constant() {

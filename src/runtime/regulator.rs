@@ -789,6 +789,19 @@ impl Regulator {
     /// tracker's own estimate, which for STC (q, integrating sign(e) at k2) is coarser
     /// than a filter's.
     pub fn track_estimated(&self, t: f64, given: &Pose, disturbance: Option<(f64, f64)>) -> Tracking {
+        self.tracking(t, given, disturbance)
+    }
+
+    /// `track_estimated` written over `out`: built there field by field, where a returned
+    /// value is built on the stack and copied (the macro step's hot path; the copy's loads
+    /// wait for the stores just made).
+    #[inline(never)]
+    pub fn track_into(&self, out: &mut Tracking, t: f64, given: &Pose, disturbance: Option<(f64, f64)>) {
+        *out = self.tracking(t, given, disturbance);
+    }
+
+    #[inline(always)]
+    fn tracking(&self, t: f64, given: &Pose, disturbance: Option<(f64, f64)>) -> Tracking {
         // the leg running at t, found once: its offset moves the pose, its reference gives z_d
         let leg = match &self.guide {
             Guide::Route(legs) => Ok(&legs[leg_at(legs, t)]),
@@ -820,7 +833,6 @@ impl Regulator {
         let direction = point.direction;
         let terminal = self.settling(t, given, pose, &sample, direction, disturbance);
         let Limited { command, active } = self.limited(terminal.as_ref(), direction, &sample);
-        // built in the caller's place, not copied there: the macro step's hot path
         Tracking { pose: *given, z, z_d, sample, clipped, terminal, direction, sent: command, limit_active: active }
     }
 

@@ -77,7 +77,14 @@ impl Outputs {
     /// The outputs at `time` from `estimate` with its `disturbance`, written in place (the
     /// macro step's hot path: no copy of the whole).
     fn track(&mut self, regulator: &Regulator, chosen: Chosen, time: f64, estimate: Pose, disturbance: (f64, f64)) {
-        let tracking = self.tracking.insert(regulator.track_estimated(time, &estimate, Some(disturbance)));
+        let tracking = match &mut self.tracking {
+            Some(tracking) => {
+                regulator.track_into(tracking, time, &estimate, Some(disturbance));
+                tracking
+            }
+            // the first point with a plan
+            none => none.insert(regulator.track_estimated(time, &estimate, Some(disturbance))),
+        };
         self.command = regulator.command(tracking);
         (self.chosen, self.estimate, self.disturbance) = (chosen, estimate, disturbance);
         self.identified = regulator.identified();

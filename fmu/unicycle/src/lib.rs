@@ -88,7 +88,7 @@ impl Model for Unicycle {
     }
 
     fn do_step(&mut self, time: f64, h: f64, _log: &mut Log) -> Outcome<posereg::Error> {
-        self.motion = self.plant.step(self.motion, time, h, self.command, self.push);
+        self.plant.advance(&mut self.motion, time, h, self.command, self.push);
         Ok(())
     }
 }
