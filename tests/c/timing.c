@@ -3,7 +3,9 @@
  * pairs alternating over several rounds so that the machine's load falls on all alike.
  * Instantiation and initialization are outside the timed part. Prints per pair the
  * median ns per macro step (with the fastest and slowest round), its final pose, and
- * its ratio to the first pair; fails when a pair's calls returned more than fmi2Warning or it
+ * its ratio to the first pair, both as the ratio of the medians and as the median of the
+ * rounds' ratios (a round's pairs run back to back: the machine's slower spells, which
+ * a long round of a slow pair averages over and a short one may miss, weigh less); fails when a pair's calls returned more than fmi2Warning or it
  * ends more than 1e-9 m from the first pair's final position (it would not do the same work).
  *
  *     timing ROUNDS REG/ PLANT/ REG/ PLANT/ ...      (unpacked FMUs, Linux)
@@ -109,6 +111,11 @@ static int ascending(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
+/* The median of n sorted values. */
+static double median_of(const double *sorted, int n) {
+    return n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+}
+
 int main(int argc, char **argv) {
     int rounds = argc > 1 ? atoi(argv[1]) : 0, pairs = (argc - 2) / 2;
     if (rounds < 1 || rounds > MAX_ROUNDS || pairs < 1 || pairs > MAX_PAIRS || argc % 2) {
@@ -120,18 +127,23 @@ int main(int argc, char **argv) {
     for (int i = 0; i < pairs; i++) open_pair(&pair[i], argv[2 + 2 * i], argv[3 + 2 * i]);
     for (int round = 0; round < rounds; round++)
         for (int i = 0; i < pairs; i++) run(&pair[(round + i) % pairs], round); /* each pair leads in turn */
-    double first = 0.0;
+    double first = 0.0, ratios[MAX_PAIRS][MAX_ROUNDS];
     int failed = errors != 0;
+    for (int i = 0; i < pairs; i++) {
+        for (int round = 0; round < rounds; round++) ratios[i][round] = pair[i].ns[round] / pair[0].ns[round];
+        qsort(ratios[i], (size_t)rounds, sizeof ratios[i][0], ascending);
+    }
     for (int i = 0; i < pairs; i++) {
         Pair *p = &pair[i];
         qsort(p->ns, (size_t)rounds, sizeof p->ns[0], ascending);
-        double median = rounds % 2 ? p->ns[rounds / 2] : 0.5 * (p->ns[rounds / 2 - 1] + p->ns[rounds / 2]);
+        double median = median_of(p->ns, rounds), paired = median_of(ratios[i], rounds);
         if (i == 0) first = median;
         double off = fmax(fabs(p->pose[0] - pair[0].pose[0]), fabs(p->pose[1] - pair[0].pose[1]));
-        printf("pair %d %s: median %.0f ns per macro step (rounds %.0f to %.0f), %.2fx the first pair; worst "
-               "status %d; final pose (%.9f, %.9f, %.9f), %.3g m from the first pair's\n",
-               i + 1, argv[2 + 2 * i], median, p->ns[0], p->ns[rounds - 1], median / first, p->worst, p->pose[0],
-               p->pose[1], p->pose[2], off);
+        printf("pair %d %s: median %.0f ns per macro step (rounds %.0f to %.0f), %.2fx the first pair (median of "
+               "the rounds' ratios %.2fx); worst status %d; final pose (%.9f, %.9f, %.9f), %.3g m from the first "
+               "pair's\n",
+               i + 1, argv[2 + 2 * i], median, p->ns[0], p->ns[rounds - 1], median / first, paired, p->worst,
+               p->pose[0], p->pose[1], p->pose[2], off);
         failed |= p->worst > 1 || !(off <= 1e-9);
     }
     for (int i = 0; i < pairs; i++) close_library(pair[i].reg.lib), close_library(pair[i].plant.lib);
