@@ -69,14 +69,23 @@ struct Outputs {
     /// the estimated disturbances (d1 m/s, d2 rad/s).
     estimate: Pose,
     disturbance: (f64, f64),
+    /// The estimated error e of the omega gain (control::ekf::GAIN_PRIOR).
+    gain_error: f64,
     /// The identification's fits: turning-point offset (m) and omega gain.
     identified: (f64, f64),
 }
 
 impl Outputs {
-    /// The outputs at `time` from `estimate` with its `disturbance`, written in place (the
-    /// macro step's hot path: no copy of the whole).
-    fn track(&mut self, regulator: &Regulator, chosen: Chosen, time: f64, estimate: Pose, disturbance: (f64, f64)) {
+    /// The outputs at `time` from `estimate` with its `disturbance` and omega gain error,
+    /// written in place (the macro step's hot path: no copy of the whole).
+    fn track(
+        &mut self,
+        regulator: &Regulator,
+        chosen: Chosen,
+        time: f64,
+        estimate: Pose,
+        (disturbance, gain_error): ((f64, f64), f64),
+    ) {
         let tracking = match &mut self.tracking {
             Some(tracking) => {
                 regulator.track_into(tracking, time, &estimate, Some(disturbance));
@@ -86,7 +95,7 @@ impl Outputs {
             none => none.insert(regulator.track_estimated(time, &estimate, Some(disturbance))),
         };
         self.command = regulator.command(tracking);
-        (self.chosen, self.estimate, self.disturbance) = (chosen, estimate, disturbance);
+        (self.chosen, self.estimate, self.disturbance, self.gain_error) = (chosen, estimate, disturbance, gain_error);
         self.identified = regulator.identified();
     }
 }
@@ -373,6 +382,13 @@ impl Model for PoseRegulator {
                 .real_output("rad/s", |m: &Self| m.out.disturbance.1)
                 .feedthrough(),
             V::output(
+                "omega_gain_error_est",
+                "Estimated error e of the omega gain the estimate turns with, (g + e) omega + d2_est: g is \
+                 omega_gain_est once used (15 % off 1), else 1 (0 when pose_* are 0)",
+            )
+            .real_output("1", |m: &Self| m.out.gain_error)
+            .feedthrough(),
+            V::output(
                 "turn_offset_est",
                 "Identified offset of the axle centre ahead of the point the vehicle turns about (tracked with once \
                  above 1 cm; 0 when identify is 0)",
@@ -454,13 +470,14 @@ impl Model for PoseRegulator {
                 self.pending = why.is_none().then(|| self.replan_due(time, estimate)).flatten();
                 match self.pending.as_deref().map(|(_, next)| next).or(self.planned.as_ref()) {
                     Some(planned) => {
-                        self.out.track(&planned.regulator, planned.chosen, time, estimate, self.estimator.disturbance())
+                        let estimated = (self.estimator.disturbance(), self.estimator.gain_error());
+                        self.out.track(&planned.regulator, planned.chosen, time, estimate, estimated)
                     }
                     None => self.out = self.placeholder(),
                 }
             }
             Phase::Initialization => match self.plan(time) {
-                Ok(trial) => self.out.track(&trial, Chosen::of(&trial), time, self.pose, (0.0, 0.0)),
+                Ok(trial) => self.out.track(&trial, Chosen::of(&trial), time, self.pose, ((0.0, 0.0), 0.0)),
                 Err(e) => {
                     log.warning(format_args!("outputs hold still until the pose inputs allow a plan: {e}"));
                     self.out = self.placeholder();
