@@ -119,7 +119,12 @@ impl Fmu {
                 0,
                 0,
             );
-            assert!(!c.is_null(), "cannot instantiate {name:?}");
+            // a GUID mismatch: `cargo xtask fmu` rebuilds the libraries here (--lib), not
+            // the description binaries, which may then describe an older model
+            assert!(
+                !c.is_null(),
+                "cannot instantiate {name:?}: its description binary may be older than its library: `{BUILD}`"
+            );
             ok((self.setup)(c, 0, 0.0, 0.0, 0, 0.0));
             ok((self.enter)(c));
             c
