@@ -144,8 +144,7 @@ impl State {
         let pivot = arc(self.pose().moved_back(offset), v, omega, h, Vec2::ZERO);
         let pose = pivot.moved_back(-offset);
         if pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite() {
-            let [.., d1, d2, e] = self.mean;
-            self.mean = [pose.x, pose.y, pose.theta, d1, d2, e];
+            self.mean[..3].copy_from_slice(&[pose.x, pose.y, pose.theta]);
         }
         self.time += h;
     }
@@ -244,9 +243,9 @@ impl Belief {
     /// The disturbances and the gain error keep their means, their variances back to
     /// the prior so that they learn again.
     pub fn reset(&mut self, z: Pose, r: [f64; 3]) {
-        let [.., d1, d2, e] = self.state.mean;
+        let kept = self.state.mean;
         *self = Belief::new(self.state.time, z, r);
-        (self.state.mean[3], self.state.mean[4], self.state.mean[5]) = (d1, d2, e);
+        self.state.mean[3..].copy_from_slice(&kept[3..]);
     }
 }
 

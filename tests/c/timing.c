@@ -5,8 +5,9 @@
  * median ns per macro step (with the fastest and slowest round), its final pose, and
  * its ratio to the first pair, both as the ratio of the medians and as the median of the
  * rounds' ratios (a round's pairs run back to back: the machine's slower spells, which
- * a long round of a slow pair averages over and a short one may miss, weigh less); fails when a pair's calls returned more than fmi2Warning or it
- * ends more than 1e-9 m from the first pair's final position (it would not do the same work).
+ * a long round of a slow pair averages over and a short one may miss, weigh less). Fails
+ * when a pair's calls returned more than fmi2Warning or it ends more than 1e-9 m from
+ * the first pair's final position (it would not do the same work).
  *
  *     timing ROUNDS REG/ PLANT/ REG/ PLANT/ ...      (unpacked FMUs, Linux)
  *
