@@ -48,11 +48,14 @@ unsafe fn call<M: Model>(
     if !function.allowed_in(instance.now.state) {
         return not_allowed(instance, function);
     }
-    match catch_unwind(AssertUnwindSafe(|| f(&mut *instance))) {
-        Ok(Ok(status)) => status,
-        Ok(Err(refusal)) => failure(instance, function, Ok(refusal)),
-        Err(payload) => failure(instance, function, Err(payload)),
-    }
+    // A refusal is recorded inside: only the 4-byte status leaves catch_unwind (an
+    // Outcome did, stored and reloaded wider, a stall per call), and a panic while
+    // recording one is contained too.
+    let called = catch_unwind(AssertUnwindSafe(|| match f(&mut *instance) {
+        Ok(status) => status,
+        Err(refusal) => failure(instance, function, Ok(refusal)),
+    }));
+    called.unwrap_or_else(|payload| failure(instance, function, Err(payload)))
 }
 
 #[cold]
