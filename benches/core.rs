@@ -143,7 +143,7 @@ fn replanning(c: &mut Criterion) {
 }
 
 /// The split of the last leg into a plan to the straight run-in and the run-in
-/// (`runtime::regulator::RunIn`), both warm replans: on a skid plant (turning by 0.3
+/// (`runtime::legs::RunIn`), both warm replans: on a skid plant (turning by 0.3
 /// omega about a point 0.175 m behind the reported one), at the first point the
 /// identified offset makes it due.
 fn run_in(c: &mut Criterion) {

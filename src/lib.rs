@@ -37,5 +37,6 @@ pub use robot::command::Command;
 pub use robot::limits::Limits;
 pub use robot::plant::{Disturbance, Motion, Unicycle, PAPER_START};
 pub use robot::sensor::{Reading, Sampler, Sensor};
-pub use runtime::regulator::{Config, Regulator, Replanning};
+pub use runtime::config::{Config, Replanning};
+pub use runtime::regulator::Regulator;
 pub use runtime::sim::{Outcome, Push, Scenario};

@@ -3,13 +3,15 @@
 //! g omega) it reaches the goal, which it misses without; on the ideal unicycle it
 //! changes nothing, to the bit. On a plant that also slips sideways as it turns, the
 //! straight run-in it ends the route with once it tracks the turning point
-//! (`runtime::regulator::RunIn`) brings the heading onto the goal's.
+//! (`runtime::legs::RunIn`) brings the heading onto the goal's.
 
 use posereg::control::identification::Identification;
 use posereg::numerics::geometry::{frame, wrap};
 use posereg::planning::course::{Course, Waypoint};
 use posereg::robot::plant::arc;
-use posereg::runtime::regulator::{Tracking, PARK_RANGE, PARK_TURN, RUN_IN_LENGTH};
+use posereg::runtime::legs::RUN_IN_LENGTH;
+use posereg::runtime::regulator::Tracking;
+use posereg::runtime::settling::{PARK_RANGE, PARK_TURN};
 use posereg::{
     simulate, Command, Config, ControllerKind, Limits, Options, Pose, Regulator, Scenario, Vec2, PAPER_START,
 };

@@ -5,7 +5,8 @@
 use posereg::numerics::geometry::{u, wrap};
 use posereg::planning::error::Error as PlanError;
 use posereg::planning::planner::{replan, replan_turned};
-use posereg::runtime::regulator::{Cause, FINAL_DISTANCE, FINAL_WINDOW};
+use posereg::runtime::config::{FINAL_DISTANCE, FINAL_WINDOW};
+use posereg::runtime::regulator::Cause;
 use posereg::runtime::sim::Outcome;
 use posereg::{simulate, Config, Pose, Push, Replanning, Scenario, Vec2};
 use proptest::prelude::*;

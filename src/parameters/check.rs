@@ -8,7 +8,8 @@ use crate::parameters::table::{Access, Kind, Param, Parameter, MEASURED_POSE, PL
 use crate::planning::options::PlannerKind;
 use crate::planning::planner::{self, Plan};
 use crate::planning::reference::TimeLaw;
-use crate::runtime::regulator::{Config, Regulator};
+use crate::runtime::config::Config;
+use crate::runtime::regulator::Regulator;
 use crate::runtime::sim::{self, Outcome, Scenario};
 
 impl Parameter {

@@ -14,7 +14,7 @@ use crate::planning::options::{DirectionMode, PlannerKind, Target};
 use crate::planning::reference::TimeLaw;
 use crate::robot::plant::Unicycle;
 use crate::robot::sensor::Sensor;
-use crate::runtime::regulator::Config;
+use crate::runtime::config::Config;
 use crate::runtime::sim::{Push, Scenario};
 
 /// What kind of value a parameter takes.

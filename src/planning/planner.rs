@@ -390,7 +390,7 @@ pub fn replan_turned(
 }
 
 /// Plans the straight leg from the request's start to its goal, which lie on the line of
-/// the start's heading (the run-in, `runtime::regulator::RunIn`), from rest: the cubic
+/// the start's heading (the run-in, `runtime::legs::RunIn`), from rest: the cubic
 /// that leaves along the heading is the line, in the frame that turns the line farthest
 /// from the frame's axes (where the curves' singularities are), assessed with its
 /// neighbourhood as a replan's warm start (`replan_near`): a few candidates, never the

@@ -3,80 +3,28 @@
 //! it, or the stabiliser, which plans nothing), optionally replanned from the measured
 //! pose mid-run (`Replanning`). The FMU and the native simulator both run exactly this.
 
-use crate::control::controller::{Controller, ControllerKind, GainSet, Gains};
-use crate::control::estimator::EstimatorSpec;
+use crate::control::controller::Controller;
 use crate::control::identification::{Displacement, Identification, Identifier, Turning, MIN_OFFSET};
 use crate::control::sample::Sample;
 use crate::numerics::geometry::{frame, wrap, Direction, Pose, Vec2};
-use crate::numerics::math;
 use crate::planning::candidate::Assessed;
-use crate::planning::course::Course;
 use crate::planning::error::Error;
 use crate::planning::obstacles::{over, Surroundings};
-use crate::planning::options::{DirectionMode, Follower, Options, PlannerKind, Request, Target};
-use crate::planning::planner::{plan_along_clear_of, plan_continuing_clear_of, plan_line, replan_turned, Plan};
-use crate::planning::reference::{Continuation, Reference, Shape};
+use crate::planning::options::{DirectionMode, PlannerKind, Target};
+use crate::planning::planner::{plan_along_clear_of, plan_continuing_clear_of, replan_turned, Plan};
+use crate::planning::reference::{Reference, Shape};
 use crate::planning::route::plan_course;
 use crate::robot::command::Command;
 use crate::robot::limits::{Limited, Limits};
 use crate::robot::virtual_point::VirtualPoint;
 use crate::robot::wheels::Wheels;
+use crate::runtime::config::{Config, Replanning, ERROR_SPACING, FINAL_DISTANCE, FINAL_WINDOW};
+use crate::runtime::legs::{forced, leg_at, run_in, split, Leg, RunIn};
+use crate::runtime::settling::{
+    Settling, Shift, Terminal, PARK_RANGE, PARK_REACH, PARK_TURN, SHIFT_AFTER, SHIFT_LEAST, SHIFT_MOST, TERMINAL_RATE,
+    TERMINAL_REACH,
+};
 use serde::{Deserialize, Serialize};
-
-/// Everything PoseRegulator is configured with; `Default` gives the paper's values and
-/// the goal (0, 0, 0).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Config {
-    pub controller: ControllerKind,
-    /// Every controller's gains; the chosen one uses its own.
-    pub gains: GainSet,
-    /// l: distance of the controlled point from the axle (m).
-    pub l: f64,
-    /// tau: arrival time, counted from the start time (s); 0: as early as the limits
-    /// allow (the shaped time law; the plan says when, `Regulator::arrival`).
-    pub tau: f64,
-    pub goal: Pose,
-    pub planner: Options,
-    /// The wheels the commands are also given for (as wheel speeds), and of the
-    /// wheel-speed limit.
-    pub wheels: Wheels,
-    pub replan: Replanning,
-    /// What the pose inputs are (noise, samples held, latency): the estimate the
-    /// regulator tracks with (`control::estimator`); all 0, the inputs as they are.
-    pub estimator: EstimatorSpec,
-    /// Whether the regulator identifies the vehicle's turning point and omega gain and
-    /// uses them once significant (`Regulator`'s doc); an ideal unicycle's run is the
-    /// same either way.
-    pub identify: Identification,
-    /// Waypoints and obstacles on the way (`planning::course`); none by default.
-    pub course: Course,
-}
-
-/// When the regulator replans from the measured pose (`Regulator::replan_if_due`);
-/// `Default`: never.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Replanning {
-    /// Time from one plan to the next (s); 0: never on time.
-    pub period: f64,
-    /// A tracking error |z - z_d| beyond this replans (m); 0: never on error.
-    pub error: f64,
-}
-
-impl Replanning {
-    fn is_off(&self) -> bool {
-        self.period == 0.0 && self.error == 0.0
-    }
-}
-
-/// No replan in the last FINAL_WINDOW tau before the arrival, nor with the axle within
-/// FINAL_DISTANCE l of the goal: the end of the path must be tracked, not chased (a
-/// fresh path has little time to settle the heading on), and a path planned that close
-/// to the goal is near-singular (its candidates bend like 1 / distance).
-pub const FINAL_WINDOW: f64 = 0.2;
-pub const FINAL_DISTANCE: f64 = 5.0;
-/// The least time (s) between an error-triggered replan and the attempt before it: a
-/// failed attempt is not retried at every step while the error stays large.
-pub const ERROR_SPACING: f64 = 0.5;
 
 /// What triggered a replan.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -107,87 +55,6 @@ pub struct Attempt {
     /// The straight run-in the plan leads to, when the attempt splits it off the last
     /// leg (`RunIn`); the plan then ends at its start.
     pub run_in: Option<RunIn>,
-}
-
-/// The straight end of the route on an identified skid steer: its start pose (the
-/// reported point's, on the goal's heading before the goal, or after it driving
-/// backward), its plan, from rest there to the goal at the arrival, and the
-/// turning-point offset (m) that plan is for and tracked with.
-///
-/// Why: a skid steer slips sideways where it turns (the Husky's reported point moved
-/// 10 to 22 deg off its heading as it curved onto the goal), so its heading trails the
-/// path's tangent and stops there when the time law does: on the vehicle table it came
-/// to rest with z on the goal and the heading up to 9 deg off. Along a straight line it
-/// hardly turns, and with z tracked on the line the heading's error decays as e^(-s / d)
-/// with the distance s driven, d the controlled point's lead over the point the vehicle
-/// turns about.
-///
-/// The point tracked there: of the reported point and the identified turning point, the
-/// one farther back in the direction of travel, so that z leads both by at least l;
-/// driving backward with c > 0, z leads the turning point by l + c, as it does driving
-/// forward (offset min(c, 0) forward, 2 max(c, 0) backward). With a lead of l alone
-/// backward, drawn pair 7 of the larger Husky table (PIC) came to rest 12 deg off the
-/// line at the run-in's start and swung to 57 deg past it while z stayed within 3 cm of
-/// its reference (44 mm and 12 deg off at the end; 1.0 mm and 0.06 deg with l + c). The
-/// same lead forward where c < 0 (a fit of the early manoeuvres) ended drawn pair 19
-/// (STC, motion capture) 14 mm off instead of 7.6 mm. The fitted c is a turning manoeuvre's
-/// (the Husky's was 0.07 to 0.23 m as it moved, 0.13 to 0.23 m turning on the spot):
-/// driving straight the vehicle may turn about a point nearer the reported one, and z
-/// at l ahead of the fitted point, 0.07 m behind the reported one, then trails it (the
-/// heading drifted by 10 deg along the run-in while z stayed within 3 mm of its line).
-/// So d is between l and l + |c| (l + c backward), and the run-in RUN_IN_LENGTH (l + |c|) long.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RunIn {
-    pub from: Pose,
-    pub plan: Plan,
-    pub offset: f64,
-}
-
-/// The run-in's length, in l + |c| (`RunIn`): at most e^-3 of the heading's error left.
-pub const RUN_IN_LENGTH: f64 = 3.0;
-/// The run-in's share of the last leg's duration: the leg before it keeps at least as
-/// much again, or there is no run-in.
-pub const RUN_IN_SHARE: f64 = 0.2;
-
-impl Default for Config {
-    fn default() -> Self {
-        Config {
-            controller: ControllerKind::Pic,
-            gains: GainSet::PAPER,
-            l: 0.1,
-            tau: 30.0,
-            goal: Pose::default(),
-            planner: Options::default(),
-            wheels: Wheels::PIONEER_3DX,
-            replan: Replanning::default(),
-            estimator: EstimatorSpec::default(),
-            identify: Identification::On,
-            course: Course::default(),
-        }
-    }
-}
-
-impl Config {
-    /// The chosen controller's gains.
-    pub fn tracker_gains(&self) -> Gains {
-        self.gains.select(self.controller)
-    }
-
-    /// Chooses the controller of `gains` and sets them.
-    pub fn set_gains(&mut self, gains: Gains) {
-        self.controller = gains.kind();
-        self.gains = self.gains.with(gains);
-    }
-
-    /// The planning run from `start` at `t0` (s) to the goal.
-    pub fn request(&self, start: Pose, t0: f64) -> Request {
-        let follower = match self.controller.steers_virtual_point() {
-            true => Follower::VirtualPoint,
-            false => Follower::ReferenceRobot,
-        };
-        let wheels = self.wheels;
-        Request { start, goal: self.goal, l: self.l, tau: self.tau, t0, options: self.planner, follower, wheels }
-    }
 }
 
 /// Tracking errors beyond this (m) are clipped to it in the commands, and the integral
@@ -221,218 +88,6 @@ pub struct Tracking {
     pub sent: Command,
     /// A limit changed the command (the integral states hold over the step).
     pub limit_active: bool,
-}
-
-/// After the arrival time, with a sensor whose position is noisy, PIC and STC stop
-/// tracking z and settle the pose directly: at rest, the lateral error of z, n.(z - z_d), is the
-/// axle's lateral offset plus l sin(theta - theta_goal), so driving it to 0 turns the
-/// robot by every lateral error of the position estimate over l (a GPS's few mm are
-/// degrees), while the heading estimate is the better measure of the heading (a
-/// compass's 1 deg). The terminal law holds the commands that cancel the disturbances
-/// (`Settling::hold`; the integral states hold) and corrects
-/// the regulated point's error along u(theta) with v and the heading error with omega,
-/// both at rate TERMINAL_RATE; the lateral offset left is the estimate's, within the
-/// sensor's position accuracy. Only within TERMINAL_REACH position standard deviations
-/// of the goal, the offsets the sensor cannot resolve in a few samples: a robot farther
-/// off (pushed away at the end) is tracked back first.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Settling {
-    /// u(theta).(regulated point - goal) (m).
-    pub along: f64,
-    /// theta - theta_goal, wrapped (rad).
-    pub heading: f64,
-    /// The commands that cancel the disturbances: -(d1, d2) as estimated, or the
-    /// tracker's own estimate (its commands at e = 0, z_d' = 0).
-    pub hold: Command,
-    /// The sideways shift under way or decided at this point (`Shift`), which `along`
-    /// and `heading` are measured from; the step keeps a new one.
-    pub shift: Option<Shift>,
-}
-
-impl Settling {
-    /// At rest: no command, the integral states held (`Regulator::parking`).
-    const PARKED: Settling = Settling { along: 0.0, heading: 0.0, hold: Command { v: 0.0, omega: 0.0 }, shift: None };
-}
-
-/// The along error (m) a parked vehicle leaves (`Regulator::parking`). A skid steer is
-/// not tracked at rest: the integral states' values (its slip read as a disturbance
-/// during the manoeuvres) kept the Husky creeping, its heading turning by up to 1.4 deg
-/// in the 2 s after tau with z within a millimetre of the goal, and chasing a lateral
-/// error of z by turning on the spot moved it by millimetres, with omega at its limit
-/// (the gain's division), out of the terminal law's reach, then tracked at rest.
-pub const PARK_REACH: f64 = 0.5e-3;
-/// The heading error (rad) a parked vehicle leaves.
-pub const PARK_TURN: f64 = 1e-3;
-/// How far from the goal (m) a vehicle parks after the arrival (or TERMINAL_REACH
-/// sigma_xy, if farther); beyond it, it is tracked.
-pub const PARK_RANGE: f64 = 10e-3;
-
-/// A sideways shift of the terminal law: a unicycle at rest cannot move sideways, and
-/// the lateral offset the tracker leaves at the end is the position estimate's lateral
-/// error when the motion became too slow to correct it (the estimate converges later,
-/// at rest, on more samples). SHIFT_AFTER after the arrival the terminal law reads the
-/// regulated point's lateral offset from the goal, n(theta_goal).(point - goal), and if
-/// it is beyond SHIFT_LEAST sigma_xy removes it by one period of the sinusoidal steering
-/// of nonholonomic motion planning: over SHIFT_DURATION, with u = 2 pi (t - start) /
-/// SHIFT_DURATION, the reference heading theta_goal + SHIFT_TURN sin u and the along
-/// offset amplitude (1 - cos u), driven by v = amplitude u' sin u. Along and heading
-/// come back to 0, and the axle moves sideways by amplitude 2 pi J1(SHIFT_TURN)
-/// (`SHIFT_GAIN`; J1 the Bessel function: the integral of sin u sin(SHIFT_TURN sin u)
-/// over a period) and not at all along the goal's heading. The terminal law tracks the
-/// reference's along offset and heading (the feed-forward plus its correction at
-/// TERMINAL_RATE); the sideways motion is the reference's, open loop. One shift a run,
-/// decided once (a goal change allows another); only where the axle is regulated (the
-/// heading-exact planner, the paper's planner with `Target::Axle`): a controlled point
-/// ahead of the axle moves sideways as the robot turns.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Shift {
-    /// When it starts (s).
-    pub start: f64,
-    /// Its along amplitude (m), signed: forward first if positive; 0: no shift (the
-    /// offset read was within SHIFT_LEAST sigma_xy).
-    pub amplitude: f64,
-}
-
-/// How long after the arrival the shift's offset is read (s): the estimate has
-/// SHIFT_AFTER of samples at rest more.
-pub const SHIFT_AFTER: f64 = 0.5;
-/// The shift's duration (s).
-pub const SHIFT_DURATION: f64 = 1.0;
-/// The shift's heading amplitude (rad): a 5 mm shift goes 16 mm out and back, at up to
-/// 0.1 m/s and 0.63 rad/s.
-pub const SHIFT_TURN: f64 = 0.1;
-/// 2 pi J1(SHIFT_TURN): the sideways shift per metre of along amplitude.
-pub const SHIFT_GAIN: f64 = 0.313_766_729_867_813_8;
-/// The least lateral offset shifted, and the most (larger ones are shifted by this),
-/// in position standard deviations sigma_xy: the estimate's own lateral error at rest
-/// is up to about 0.3 sigma_xy (GPS + compass on the vehicle table), and shifting an
-/// offset it cannot resolve is as likely to add to it as to remove it.
-pub const SHIFT_LEAST: f64 = 0.25;
-pub const SHIFT_MOST: f64 = 2.0;
-
-impl Shift {
-    /// The shift that moves the regulated point `lateral` (m) back to the goal's line,
-    /// starting at `t` (within `most`; amplitude 0 for `lateral` 0).
-    fn removing(lateral: f64, t: f64, most: f64) -> Shift {
-        Shift { start: t, amplitude: -lateral.clamp(-most, most) / SHIFT_GAIN }
-    }
-
-    /// At `t`: the reference's along offset (m) from the goal and heading offset (rad)
-    /// from the goal's heading, and its commands; all 0 outside the shift and for no
-    /// shift (amplitude 0).
-    fn at(&self, t: f64) -> (f64, f64, Command) {
-        let r = (t - self.start) / SHIFT_DURATION;
-        if !(0.0..1.0).contains(&r) || self.amplitude == 0.0 {
-            return (0.0, 0.0, Command::default());
-        }
-        let rate = std::f64::consts::TAU / SHIFT_DURATION;
-        let (s, c) = math::sin_cos(std::f64::consts::TAU * r);
-        let command = Command { v: self.amplitude * rate * s, omega: SHIFT_TURN * rate * c };
-        (self.amplitude * (1.0 - c), SHIFT_TURN * s, command)
-    }
-}
-
-/// The terminal law's rate (1/s): the errors at the arrival fall to e^-4 in the 2 s
-/// after it.
-pub const TERMINAL_RATE: f64 = 2.0;
-/// The terminal law acts within this many sigma_xy of the goal (the regulated point's
-/// distance, as estimated).
-pub const TERMINAL_REACH: f64 = 5.0;
-
-/// Where the terminal law applies: its goal, and the distance from it (m); the least
-/// and the most lateral offset it shifts (m; `Shift`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Terminal {
-    goal: Pose,
-    reach: f64,
-    least: f64,
-    most: f64,
-}
-
-/// One leg of the route: the reference it runs and its candidate (a replan replaces
-/// both), the pose it ends on, its planned duration tau (s), which the replans' final
-/// window is a share of, the turning-point offset c (m) it was planned for (the pose
-/// and goal moved c back along their headings; 0: the reported point's), and whether it
-/// is the straight run-in to the goal (`RunIn`), which is not replanned as the offset
-/// moves: tracked with its own offset it ends on the goal all the same.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-struct Leg {
-    reference: Reference,
-    path: Assessed,
-    goal: Pose,
-    tau: f64,
-    offset: f64,
-    run_in: bool,
-}
-
-impl Leg {
-    // a clone, not a copy: `Reference` holds a time law that need not stay `Copy`
-    fn of(plan: &Plan, goal: Pose, tau: f64, offset: f64) -> Leg {
-        Leg { reference: plan.reference.clone(), path: plan.chosen, goal, tau, offset, run_in: false }
-    }
-}
-
-/// The leg active at `t`: the first whose arrival is after t, the last after them all.
-/// Without waypoints the one leg, with no search.
-fn leg_at(legs: &[Leg], t: f64) -> usize {
-    match legs.len() {
-        1 => 0,
-        n => legs.iter().position(|leg| t < leg.reference.t0 + leg.reference.tau).unwrap_or(n - 1),
-    }
-}
-
-/// The last leg `leg`, replanned by `request` (from the turning point at its t0, for the
-/// turning-point offset c = `offset`) continuing its running `motion`, as a plan to the run-in's
-/// start, at rest there RUN_IN_SHARE of the leg's duration before its arrival, and the
-/// run-in from there (`RunIn`), both in the leg's direction; `None` when the leg has
-/// less than twice that time left or the run-in fails (the caller then replans the leg
-/// as it is), the error when the plan to the run-in's start fails (the attempt's: the
-/// plan is kept, and tried again after ERROR_SPACING). Never the full search, whose
-/// milliseconds a step cannot take, and at most two warm replans a step: the run-in
-/// first (`planner::plan_line`, the line at rest at both ends: the quintic), then the
-/// plan to its start warm-started from the leg's path, its fallback frame `turns` on
-/// (`planner::replan_turned`).
-fn run_in(
-    request: &Request,
-    leg: &Leg,
-    offset: f64,
-    motion: &Continuation,
-    among: &Surroundings,
-    turns: usize,
-) -> Option<Result<(Plan, RunIn), Error>> {
-    let t = request.t0;
-    let arrival = leg.reference.t0 + leg.reference.tau;
-    let share = RUN_IN_SHARE * leg.tau;
-    let begin = arrival - share;
-    if begin - t < share {
-        return None;
-    }
-    let pass = leg.path.spec.pass;
-    // the point of the reported one and the turning point that is the farther back in
-    // the direction of travel: the controlled point is then at least l ahead of both,
-    // and backward l + c ahead of the turning point, as forward (`RunIn`)
-    let tracked = match pass {
-        Direction::Forward => offset.min(0.0),
-        Direction::Backward => 2.0 * offset.max(0.0),
-    };
-    let back = frame(leg.goal.theta).0 * (pass.sign() * RUN_IN_LENGTH * (request.l + offset.abs()));
-    let from = Pose::new(leg.goal.x - back.x, leg.goal.y - back.y, leg.goal.theta);
-    let mut to_start = *request;
-    (to_start.goal, to_start.tau) = (from.moved_back(offset), begin - t);
-    to_start.options.direction_mode = forced(pass);
-    let (start, goal) = (from.moved_back(tracked), leg.goal.moved_back(tracked));
-    let plan = plan_line(&Request { start, goal, t0: begin, tau: share, ..to_start }, among).ok()?;
-    let approach = replan_turned(&to_start, &leg.path, motion, among, turns);
-    Some(approach.map(|approach| (approach, RunIn { from, plan, offset: tracked })))
-}
-
-/// Replaces leg `k` of `legs` by `plan`, which ends at the start of `run_in`, for the
-/// turning-point offset `offset` (m), and the run-in after it (`RunIn`).
-fn split(legs: &mut Vec<Leg>, k: usize, plan: &Plan, run_in: &RunIn, offset: f64) {
-    let Leg { goal, tau, .. } = legs[k];
-    let share = run_in.plan.reference.tau;
-    legs[k] = Leg::of(plan, run_in.from, tau - share, offset);
-    legs.insert(k + 1, Leg { run_in: true, ..Leg::of(&run_in.plan, goal, share, run_in.offset) });
 }
 
 /// What the controller steers by.
@@ -1062,53 +717,5 @@ impl Regulator {
             Target::VirtualPoint => self.point.point(pose),
             Target::Axle => pose.position(),
         }
-    }
-}
-
-/// The direction mode that keeps `direction`.
-fn forced(direction: Direction) -> DirectionMode {
-    match direction {
-        Direction::Forward => DirectionMode::Forward,
-        Direction::Backward => DirectionMode::Backward,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::robot::plant::arc;
-
-    /// The shift's own commands, held over 1 ms steps on the exact unicycle from `start`.
-    fn shifted(shift: &Shift, start: Pose) -> Pose {
-        let h = 1e-3;
-        let steps = (SHIFT_DURATION / h).round() as usize;
-        (0..steps).fold(start, |pose, k| {
-            let (_, _, w) = shift.at(shift.start + k as f64 * h);
-            arc(pose, w.v, w.omega, h, Vec2::ZERO)
-        })
-    }
-
-    #[test]
-    fn a_shift_moves_the_axle_sideways_only() {
-        for (theta, lateral) in [(0.0, 0.004), (2.0, -0.004), (-1.0, 0.0007), (3.0, 0.02)] {
-            let goal = Pose::new(0.5, -0.2, theta);
-            let (u, n) = frame(theta);
-            let start = goal.position() + n * lateral;
-            let shift = Shift::removing(lateral, 10.0, 1.0);
-            let end = shifted(&shift, Pose::new(start.x, start.y, theta));
-            let offset = end.position() - goal.position();
-            // the along excursion is 2 amplitude, the turn SHIFT_TURN: errors of the 1 ms
-            // steps only
-            assert!(n.dot(offset).abs() < 1e-3 * lateral.abs(), "{theta}: lateral {} of {lateral}", n.dot(offset));
-            assert!(u.dot(offset).abs() < 1e-3 * shift.amplitude.abs(), "{theta}: along {}", u.dot(offset));
-            assert!(wrap(end.theta - theta).abs() < 1e-6, "{theta}: heading {}", end.theta - theta);
-        }
-        // the most it shifts, and nothing outside its time
-        assert_eq!(Shift::removing(0.5, 0.0, 0.02), Shift::removing(0.02, 0.0, 0.02));
-        let shift = Shift::removing(0.004, 1.0, 1.0);
-        let none = (0.0, 0.0, Command::default());
-        assert_eq!((shift.at(0.999), shift.at(1.0 + SHIFT_DURATION)), (none, none));
-        assert_ne!(shift.at(1.2), none);
-        assert_eq!(Shift::removing(0.0, 1.0, 1.0).at(1.2), none);
     }
 }

@@ -10,7 +10,8 @@ use crate::planning::planner::Plan;
 use crate::robot::command::Command;
 use crate::robot::plant::{Motion, Unicycle, PAPER_START};
 use crate::robot::sensor::{Sampler, Sensor};
-use crate::runtime::regulator::{Cause, Config, Regulator};
+use crate::runtime::config::Config;
+use crate::runtime::regulator::{Cause, Regulator};
 use serde::{Deserialize, Serialize};
 
 /// A world-frame push velocity added to the position rates over [start, start + duration).
