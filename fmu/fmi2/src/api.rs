@@ -15,7 +15,8 @@
 
 use crate::definition::Definition;
 use crate::ffi::*;
-use crate::instance::{Category, Instance, Outcome, Refusal, State};
+use crate::instance::{Instance, Outcome, Refusal, State};
+use crate::log::Category;
 use crate::states::Function;
 use crate::{Model, Severity};
 use std::any::Any;

@@ -1,7 +1,7 @@
 //! What a model's FMU is, built once per process from the model's declarations: the
 //! variable table, the model description with its content GUID, and its XML.
 
-use crate::instance::{Category, CATEGORIES};
+use crate::log::{Category, CATEGORIES};
 use crate::variables::{Access, Role, Variable};
 use crate::Model;
 use model_description::{

@@ -1,14 +1,15 @@
-//! One FMU instance: the state machine of FMI 2.0 co-simulation (section 4.2.4), the
-//! logger, the variable dispatch (Real, Integer, String; tunable parameters) and FMU state. Everything is per instance; the table
+//! One FMU instance: the state machine of FMI 2.0 co-simulation (section 4.2.4), its
+//! logger (`log`), the variable dispatch (Real, Integer, String; tunable parameters) and FMU state. Everything is per instance; the table
 //! is the model's `Definition`, built once per process.
 
 use crate::definition::Definition;
 use crate::ffi::*;
+use crate::log::{Category, Emitter, Log};
 use crate::variables::{Access, Getter, Role, Setter, Variable};
 use crate::{Failure, Model, Phase, Severity};
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
-use std::ffi::{CStr, CString};
+use std::ffi::CString;
 use std::fmt;
 use std::sync::Arc;
 
@@ -23,29 +24,6 @@ pub enum State {
     /// fmi2FreeInstance is allowed.
     Fatal,
 }
-
-/// The standard log categories of FMI 2.0 (section 2.2.4), in the model description's order.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Category {
-    Events,
-    Warning,
-    Discard,
-    Error,
-    Fatal,
-    Pending,
-    All,
-}
-
-/// Category, name and description; the model describes its own events.
-pub(crate) const CATEGORIES: [(Category, &CStr, &str); 7] = [
-    (Category::Events, c"logEvents", ""),
-    (Category::Warning, c"logStatusWarning", "Log messages with status fmi2Warning"),
-    (Category::Discard, c"logStatusDiscard", "Log messages with status fmi2Discard"),
-    (Category::Error, c"logStatusError", "Log messages with status fmi2Error"),
-    (Category::Fatal, c"logStatusFatal", "Log messages with status fmi2Fatal"),
-    (Category::Pending, c"logStatusPending", "Log messages with status fmi2Pending"),
-    (Category::All, c"logAll", "Log all messages"),
-];
 
 /// A failed call: the status it returns and the message that says why.
 pub(crate) struct Refusal {
@@ -66,73 +44,6 @@ impl From<&str> for Refusal {
 }
 
 pub(crate) type Outcome = Result<fmi2Status, Refusal>;
-
-/// The importer's logger with this instance's name and enabled categories.
-pub(crate) struct Emitter {
-    name: CString,
-    callbacks: fmi2CallbackFunctions,
-    /// Enabled categories, indexed as CATEGORIES.
-    enabled: [bool; 7],
-}
-
-impl Emitter {
-    fn status(category: Category) -> fmi2Status {
-        match category {
-            Category::Events | Category::All => fmi2OK,
-            Category::Warning => fmi2Warning,
-            Category::Discard => fmi2Discard,
-            Category::Error => fmi2Error,
-            Category::Fatal => fmi2Fatal,
-            Category::Pending => fmi2Pending,
-        }
-    }
-
-    /// Errors and fatal errors always go out: they are the only account of why a call failed.
-    fn on(&self, category: Category) -> bool {
-        self.callbacks.logger.is_some()
-            && (self.enabled[category as usize]
-                || self.enabled[Category::All as usize]
-                || Self::status(category) >= fmi2Error)
-    }
-
-    /// Passes a message to the importer's logger; it is formatted only if its category is on.
-    pub fn emit(&self, category: Category, message: fmt::Arguments) {
-        let Some(logger) = self.callbacks.logger.filter(|_| self.on(category)) else { return };
-        let text = CString::new(message.to_string().replace('\0', " ")).unwrap_or_default();
-        let name = CATEGORIES[category as usize].1;
-        // SAFETY: the importer supplied the logger with this environment; "%s" with one
-        // NUL-terminated string argument matches the variadic call it expects, and every
-        // pointer passed lives until the call returns.
-        unsafe {
-            logger(
-                self.callbacks.componentEnvironment,
-                self.name.as_ptr(),
-                Self::status(category),
-                name.as_ptr(),
-                c"%s".as_ptr(),
-                text.as_ptr(),
-            )
-        };
-    }
-}
-
-/// What a model logs during a call, passed straight to the importer.
-pub struct Log<'a> {
-    emitter: &'a Emitter,
-    warned: bool,
-}
-
-impl Log<'_> {
-    /// An event worth knowing (logEvents, status OK); formatted only if logEvents is on.
-    pub fn event(&mut self, message: fmt::Arguments) {
-        self.emitter.emit(Category::Events, message);
-    }
-    /// Something the user should look at; the call returns fmi2Warning.
-    pub fn warning(&mut self, message: fmt::Arguments) {
-        self.warned = true;
-        self.emitter.emit(Category::Warning, message);
-    }
-}
 
 /// What FMU state saves: everything but the importer's callbacks and logging settings.
 #[derive(Clone, Serialize, Deserialize)]
@@ -285,14 +196,8 @@ impl<M: Model> Instance<M> {
         logging_on: bool,
         definition: Arc<Definition<M>>,
     ) -> Self {
-        let mut enabled = [true; 7];
-        if !logging_on {
-            // without debug logging, still report every non-OK status
-            enabled[Category::Events as usize] = false;
-            enabled[Category::All as usize] = false;
-        }
         Instance {
-            emitter: Emitter { name, callbacks, enabled },
+            emitter: Emitter::new(name, callbacks, logging_on),
             definition,
             now: Snapshot::fresh(),
             states: HashSet::new(),
@@ -302,22 +207,13 @@ impl<M: Model> Instance<M> {
 
     /// Runs a model call with a log; fmi2Warning if the model warned.
     fn with_log(&mut self, f: impl FnOnce(&mut M, &mut Log) -> crate::Outcome<M::Error>) -> Outcome {
-        let mut log = Log { emitter: &self.emitter, warned: false };
+        let mut log = Log::new(&self.emitter);
         f(&mut self.now.model, &mut log).map_err(refusal)?;
-        Ok(if log.warned { fmi2Warning } else { fmi2OK })
+        Ok(if log.warned() { fmi2Warning } else { fmi2OK })
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Outcome {
-        if categories.is_empty() {
-            self.emitter.enabled = [on; 7];
-        }
-        for name in categories {
-            let i = CATEGORIES
-                .iter()
-                .position(|(_, c, _)| c.to_str() == Ok(*name))
-                .ok_or_else(|| format!("unknown log category '{name}'"))?;
-            self.emitter.enabled[i] = on;
-        }
+        self.emitter.enable(on, categories)?;
         Ok(fmi2OK)
     }
 

@@ -18,12 +18,14 @@ mod definition;
 mod export;
 pub mod ffi;
 mod instance;
+mod log;
 pub mod states;
 pub mod variables;
 
 pub use api::*;
 pub use definition::{print_description, About, Capabilities, Definition, Experiment, Slot, UnitSpec};
-pub use instance::{Log, State};
+pub use instance::State;
+pub use log::Log;
 pub use variables::Variable;
 
 use serde::{de::DeserializeOwned, Serialize};
