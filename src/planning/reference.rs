@@ -96,15 +96,15 @@ pub enum Law {
     Shaped(Box<Profile>),
 }
 
-/// The largest start rate a = s'(0) of `Law::Continued`'s quartic fallback (gamma = 0),
-/// whose rate (1 - r)^2 (a + 4 (3 - a) r) is >= 0 for a in [0, 4].
-pub const MAX_START_RATE: f64 = 4.0;
+/// The largest start rate a = s'(0) of `Law::Continued`'s fallback (`Law::speed_only`):
+/// beyond it no law of the family starts at a and keeps its rate >= 0.
+pub const MAX_START_RATE: f64 = 5.0;
 
 impl Law {
     /// The law that continues the motion `from` on `curve`, arriving `tau` seconds later.
     /// Where the quintic's rate would turn negative somewhere (the reference backing up:
-    /// a path whose start is far from the old reference's motion), the quartic gamma = 0
-    /// that matches the start speed alone (a clamped to [0, MAX_START_RATE]) instead.
+    /// a path whose start is far from the old reference's motion), the law that matches
+    /// the start speed alone (`speed_only`) instead.
     pub fn continuing(from: &Continuation, curve: &Curve, tau: f64) -> Law {
         let (d, dd) = (curve.derivative(0.0), curve.second_derivative(0.0));
         let speed = d.norm();
@@ -114,8 +114,20 @@ impl Law {
         let matched = Law::Continued { beta: 3.0 - a, gamma: (12.0 - 6.0 * a - b) / 2.0 };
         match matched.is_monotone() {
             true => matched,
-            false => Law::Continued { beta: 3.0 - a.clamp(0.0, MAX_START_RATE), gamma: 0.0 },
+            false => Law::speed_only(a),
         }
+    }
+
+    /// The law of the family that starts at rate a (clamped to [0, MAX_START_RATE]) with
+    /// its rate (1 - r)^2 h(r) >= 0: the quartic gamma = 0 up to a = 4, h(r) = a + 4 (3 - a) r,
+    /// then gamma = a - 4, the least with h(1) >= 0, h(r) = (1 - r) (a - 5 (a - 4) r). Why
+    /// beyond 4: a replan from the path onto a cubic whose parametrisation starts slow
+    /// needed a = 4.03 to 4.94 (8 of 22505 replans from a grid of goals and instants, the
+    /// property test's), and the quartic alone, clamped at 4, dropped the reference speed
+    /// by up to 19 %.
+    fn speed_only(a: f64) -> Law {
+        let a = a.clamp(0.0, MAX_START_RATE);
+        Law::Continued { beta: 3.0 - a, gamma: (a - 4.0).max(0.0) }
     }
 
     /// Whether s'(r) >= 0 on [0, 1]; for `Continued` s'(r) = (1 - r)^2 h(r) with the
@@ -389,6 +401,21 @@ mod tests {
             assert!((fd(&|r| quintic.eval(r).1, r) - quintic.acceleration(r)).abs() < 1e-6);
         }
         assert!(!Law::Continued { beta: 3.0 - 5.0, gamma: 0.0 }.is_monotone());
+    }
+
+    #[test]
+    fn the_speed_only_law_starts_at_its_rate_up_to_the_most_and_never_backs_up() {
+        for a in [0.0, 1.0, 3.9, 4.0, 4.2, 4.94, 5.0, 7.0] {
+            let law = Law::speed_only(a);
+            assert!(law.is_monotone(), "a {a}");
+            assert_eq!(law.eval(0.0), (0.0, a.min(MAX_START_RATE)), "a {a}");
+            let (s, ds) = law.eval(1.0);
+            assert!((s - 1.0).abs() < 1e-15 && ds.abs() < 1e-15, "a {a}");
+            assert!((0..=100).all(|k| law.eval(k as f64 / 100.0).1 >= -1e-12), "a {a}");
+        }
+        // just beyond the most, the family backs up: the clamp is needed
+        let a: f64 = 5.1;
+        assert!(!Law::Continued { beta: 3.0 - a, gamma: a - 4.0 }.is_monotone());
     }
 
     #[test]
