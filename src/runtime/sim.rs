@@ -163,8 +163,9 @@ impl Scenario {
 
 /// Runs the scenario: plans at t0 from the start pose (unless the controller needs no
 /// plan), then closes the loop through the sensor and the estimate, replanning when it
-/// is due and planning to each new goal at its change (an error if none fits). The values are taken as they are: `parameters::simulate` checks them first
-/// (a scenario of at least one step, every value within its rule).
+/// is due and planning to each new goal at its change (an error if none fits). The
+/// values are taken as they are: `parameters::simulate` checks them first (a scenario of
+/// at least one step, every value within its rule).
 pub fn run(scenario: &Scenario) -> Result<Outcome, Error> {
     let steps = scenario.steps() as usize;
     let mut sampler = Sampler::new(scenario.start_time);

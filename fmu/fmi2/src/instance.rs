@@ -1,6 +1,7 @@
 //! One FMU instance: the state machine of FMI 2.0 co-simulation (section 4.2.4), its
-//! logger (`log`), the variable dispatch (Real, Integer, String; tunable parameters) and FMU state. Everything is per instance; the table
-//! is the model's `Definition`, built once per process.
+//! logger (`log`), the variable dispatch (Real, Integer, String; tunable parameters) and
+//! FMU state. Everything is per instance; the table is the model's `Definition`, built
+//! once per process.
 
 use crate::definition::Definition;
 use crate::ffi::*;
