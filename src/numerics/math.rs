@@ -64,6 +64,11 @@ pub fn ln(x: f64) -> f64 {
     libm::log(x)
 }
 
+/// x^y.
+pub fn pow(x: f64, y: f64) -> f64 {
+    libm::pow(x, y)
+}
+
 #[cfg(test)]
 mod tests {
     use std::path::Path;

@@ -5,6 +5,7 @@
 //! robot (METHOD.md 13).
 
 use crate::numerics::geometry::{Direction, Vec2};
+use crate::numerics::math;
 use crate::numerics::ode::rk4_from;
 use crate::numerics::peak::peak;
 use crate::planning::path::Curve;
@@ -88,16 +89,21 @@ pub struct Continuation {
 /// `Shaped` is the time-optimal profile of the path from rest (`profile`), stretched to
 /// tau; a replan continues it with `Continued` as any other.
 ///
+/// `Decaying` is 1 - s(r) = (1 - r)^a: a start rate a beyond the quintics' reach
+/// (`Law::speed_only`), the speed kept and falling to rest at the arrival.
+///
 /// Serialized tagged: the FMU state's format (postcard) is not self-describing.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Law {
     Fresh(Polynomial),
     Continued { beta: f64, gamma: f64 },
     Shaped(Box<Profile>),
+    Decaying { a: f64 },
 }
 
 /// The largest start rate a = s'(0) of `Law::Continued`'s fallback (`Law::speed_only`):
-/// beyond it no law of the family starts at a and keeps its rate >= 0.
+/// beyond it no law of the family starts at a and keeps its rate >= 0, and `Decaying`
+/// starts there instead.
 pub const MAX_START_RATE: f64 = 5.0;
 
 impl Law {
@@ -118,16 +124,19 @@ impl Law {
         }
     }
 
-    /// The law of the family that starts at rate a (clamped to [0, MAX_START_RATE]) with
-    /// its rate (1 - r)^2 h(r) >= 0: the quartic gamma = 0 up to a = 4, h(r) = a + 4 (3 - a) r,
-    /// then gamma = a - 4, the least with h(1) >= 0, h(r) = (1 - r) (a - 5 (a - 4) r). Why
-    /// beyond 4: a replan from the path onto a cubic whose parametrisation starts slow
-    /// needed a = 4.03 to 4.94 (8 of 22505 replans from a grid of goals and instants, the
-    /// property test's), and the quartic alone, clamped at 4, dropped the reference speed
-    /// by up to 19 %.
+    /// The law that starts at rate a (>= 0) with its rate >= 0 throughout: of the family
+    /// (rate (1 - r)^2 h(r)) the quartic gamma = 0 up to a = 4, h(r) = a + 4 (3 - a) r,
+    /// then gamma = a - 4, the least with h(1) >= 0, h(r) = (1 - r) (a - 5 (a - 4) r), up
+    /// to MAX_START_RATE; beyond, `Decaying` (rate a (1 - r)^(a - 1)). Why beyond 4: a
+    /// replan from the path onto a cubic whose parametrisation starts slow needed a = 4.03
+    /// to 4.94 (8 of 22505 replans from a grid of goals and instants, the property test's),
+    /// and 5.77 once in 20000 from random starts, goals, tau, l and instants; the quartic
+    /// alone, clamped at 4, dropped the reference speed by up to 19 %.
     fn speed_only(a: f64) -> Law {
-        let a = a.clamp(0.0, MAX_START_RATE);
-        Law::Continued { beta: 3.0 - a, gamma: (a - 4.0).max(0.0) }
+        match a > MAX_START_RATE {
+            true => Law::Decaying { a },
+            false => Law::Continued { beta: 3.0 - a.max(0.0), gamma: (a - 4.0).max(0.0) },
+        }
     }
 
     /// Whether s'(r) >= 0 on [0, 1]; for `Continued` s'(r) = (1 - r)^2 h(r) with the
@@ -150,6 +159,10 @@ impl Law {
                 let h = (3.0 - beta) + r * ((4.0 * beta - 2.0 * gamma) + r * 5.0 * gamma);
                 (1.0 - q * q * q * (1.0 + r * (beta + r * gamma)), q * q * h)
             }
+            Law::Decaying { a } => {
+                let rest = math::pow(1.0 - r, a - 1.0); // (1 - r)^(a - 1)
+                (1.0 - rest * (1.0 - r), a * rest)
+            }
         }
     }
 
@@ -165,12 +178,13 @@ impl Law {
                 let h = (3.0 - beta) + r * (h1 + r * h2);
                 q * (q * (h1 + 2.0 * h2 * r) - 2.0 * h)
             }
+            Law::Decaying { a } => -a * (a - 1.0) * math::pow(1.0 - r, a - 2.0),
         }
     }
 
     /// Whether the law starts at rest at t0 (a plan's), rather than continuing a motion.
     fn starts_at_rest(&self) -> bool {
-        !matches!(self, Law::Continued { .. })
+        !matches!(self, Law::Continued { .. } | Law::Decaying { .. })
     }
 }
 
@@ -404,18 +418,25 @@ mod tests {
     }
 
     #[test]
-    fn the_speed_only_law_starts_at_its_rate_up_to_the_most_and_never_backs_up() {
-        for a in [0.0, 1.0, 3.9, 4.0, 4.2, 4.94, 5.0, 7.0] {
+    fn the_speed_only_law_starts_at_its_rate_and_never_backs_up() {
+        let h = 1e-5;
+        let fd = |f: &dyn Fn(f64) -> f64, r: f64| (f(r + h) - f(r - h)) / (2.0 * h);
+        for a in [0.0, 1.0, 3.9, 4.0, 4.2, 4.94, 5.0, 5.2, 5.77, 12.0] {
             let law = Law::speed_only(a);
             assert!(law.is_monotone(), "a {a}");
-            assert_eq!(law.eval(0.0), (0.0, a.min(MAX_START_RATE)), "a {a}");
+            assert_eq!(law.eval(0.0), (0.0, a), "a {a}");
             let (s, ds) = law.eval(1.0);
-            assert!((s - 1.0).abs() < 1e-15 && ds.abs() < 1e-15, "a {a}");
+            assert!((s - 1.0).abs() < 1e-15 && ds.abs() < 1e-15 && law.acceleration(1.0).abs() < 1e-15, "a {a}");
             assert!((0..=100).all(|k| law.eval(k as f64 / 100.0).1 >= -1e-12), "a {a}");
+            for r in [0.1, 0.5, 0.9] {
+                assert!((fd(&|r| law.eval(r).0, r) - law.eval(r).1).abs() < 1e-7, "a {a} r {r}");
+                assert!((fd(&|r| law.eval(r).1, r) - law.acceleration(r)).abs() < 1e-5, "a {a} r {r}");
+            }
         }
-        // just beyond the most, the family backs up: the clamp is needed
+        // just beyond the most, the family backs up: the decaying law is needed
         let a: f64 = 5.1;
         assert!(!Law::Continued { beta: 3.0 - a, gamma: a - 4.0 }.is_monotone());
+        assert_eq!(Law::speed_only(a), Law::Decaying { a });
     }
 
     #[test]
