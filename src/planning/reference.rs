@@ -385,6 +385,12 @@ impl Reference {
 mod tests {
     use super::*;
 
+    /// f'(r) by central differences.
+    fn fd(f: &dyn Fn(f64) -> f64, r: f64) -> f64 {
+        let h = 1e-5;
+        (f(r + h) - f(r - h)) / (2.0 * h)
+    }
+
     #[test]
     fn quintic_is_rest_to_rest() {
         assert_eq!(Polynomial::Quintic.eval(0.0), (0.0, 0.0));
@@ -396,8 +402,6 @@ mod tests {
 
     #[test]
     fn continued_law_matches_its_start_and_ends_at_rest() {
-        let h = 1e-5;
-        let fd = |f: &dyn Fn(f64) -> f64, r: f64| (f(r + h) - f(r - h)) / (2.0 * h);
         for (a, b) in [(0.0, 0.0), (1.0, -2.0), (1.875, 0.0), (2.5, -4.0)] {
             let law = Law::Continued { beta: 3.0 - a, gamma: (12.0 - 6.0 * a - b) / 2.0 };
             assert!(law.is_monotone());
@@ -419,8 +423,6 @@ mod tests {
 
     #[test]
     fn the_speed_only_law_starts_at_its_rate_and_never_backs_up() {
-        let h = 1e-5;
-        let fd = |f: &dyn Fn(f64) -> f64, r: f64| (f(r + h) - f(r - h)) / (2.0 * h);
         for a in [0.0, 1.0, 3.9, 4.0, 4.2, 4.94, 5.0, 5.2, 5.77, 12.0] {
             let law = Law::speed_only(a);
             assert!(law.is_monotone(), "a {a}");
